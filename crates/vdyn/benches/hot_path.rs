@@ -9,7 +9,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use vdyn::Vehicle;
-use vdyn::integrate::integrate_fixed;
+use vdyn::integrate::{RightHandSide, integrate_fixed};
 use vdyn::models::VehicleModel;
 use vdyn::models::{
     ks::KinematicSingleTrack, kst::KinematicSingleTrackTrailer, mb::MultiBody, pm::PointMass,
@@ -75,19 +75,36 @@ impl BareSt {
         }
     }
 
+    /// CommonRoad's constraint cases for the steering rate and the acceleration, in CommonRoad's
+    /// order (power limit from a known 1/v).
     #[inline(always)]
-    fn f(&self, x: &[f64; 7], u: &[f64; 2]) -> [f64; 7] {
+    fn inputs(&self, x: &[f64; 7], u: &[f64; 2], inv_v: f64) -> (f64, f64) {
         let rate = if (x[2] <= self.steer_min && u[0] <= 0.0) || (x[2] >= self.steer_max && u[0] >= 0.0) {
             0.0
+        } else if u[0] <= self.rate_min {
+            self.rate_min
+        } else if u[0] >= self.rate_max {
+            self.rate_max
         } else {
-            u[0].clamp(self.rate_min, self.rate_max)
+            u[0]
         };
-        let pos = if x[3] > self.v_switch { self.a_max * self.v_switch / x[3] } else { self.a_max };
+        let pos = if x[3] > self.v_switch { self.a_max * self.v_switch * inv_v } else { self.a_max };
         let acc = if (x[3] <= self.v_min && u[1] <= 0.0) || (x[3] >= self.v_max && u[1] >= 0.0) {
             0.0
+        } else if u[1] <= -self.a_max {
+            -self.a_max
+        } else if u[1] >= pos {
+            pos
         } else {
-            u[1].clamp(-self.a_max, pos)
+            u[1]
         };
+        (rate, acc)
+    }
+
+    /// CommonRoad's published expressions with the platform's `sin` and `cos`.
+    #[inline(always)]
+    fn f_published(&self, x: &[f64; 7], u: &[f64; 2]) -> [f64; 7] {
+        let (rate, acc) = self.inputs(x, u, 1.0 / x[3]);
         let (mu, m, i, lf, lr, h, csf, csr) =
             (self.mu, self.m, self.iz, self.lf, self.lr, self.h, self.csf, self.csr);
         let front = G * lr - acc * h;
@@ -101,25 +118,48 @@ impl BareSt {
             + mu / (x[3] * l) * (csf * front) * x[2];
         [x[3] * (x[6] + x[4]).cos(), x[3] * (x[6] + x[4]).sin(), rate, acc, x[5], dd_psi, d_beta]
     }
+
+    /// The same equations as vdyn's `st` evaluates them (one 1/v, parameter groups, the
+    /// `vdyn::math` sine and cosine), written out by hand.
+    #[inline(always)]
+    fn f_regrouped(&self, x: &[f64; 7], u: &[f64; 2]) -> [f64; 7] {
+        let inv_v = 1.0 / x[3];
+        let (rate, acc) = self.inputs(x, u, inv_v);
+        let (lf, lr) = (self.lf, self.lr);
+        let yaw_gain = self.mu * self.m / (self.iz * (lf + lr));
+        let slip_gain = self.mu / (lf + lr);
+        let front = self.csf * (G * lr - acc * self.h);
+        let rear = self.csr * (G * lf + acc * self.h);
+        let balance = lr * rear - lf * front;
+        let dd_psi = yaw_gain
+            * (balance * x[6] + lf * front * x[2] - (lf * lf * front + lr * lr * rear) * x[5] * inv_v);
+        let d_beta = (slip_gain * balance * inv_v * inv_v - 1.0) * x[5]
+            - slip_gain * ((rear + front) * x[6] - front * x[2]) * inv_v;
+        let (sin, cos) = vdyn::math::sin_cos(x[4] + x[6]);
+        [x[3] * cos, x[3] * sin, rate, acc, x[5], dd_psi, d_beta]
+    }
 }
 
-fn bare_loop(p: &BareSt, x0: [f64; 7], u: [f64; 2], n: usize, h: f64) -> [f64; 7] {
+/// RK4 written out around one of the hand-written right-hand sides (`REGROUPED` picks which; both
+/// are `#[inline(always)]` methods of the plain struct, no trait, no closure).
+fn bare_loop<const REGROUPED: bool>(p: &BareSt, x0: [f64; 7], u: [f64; 2], n: usize, h: f64) -> [f64; 7] {
+    let f = |x: &[f64; 7]| if REGROUPED { p.f_regrouped(x, &u) } else { p.f_published(x, &u) };
     let mut x = x0;
     for _ in 0..n {
-        let k1 = p.f(&x, &u);
+        let k1 = f(&x);
         let mut y = x;
         for j in 0..7 {
             y[j] = x[j] + 0.5 * h * k1[j];
         }
-        let k2 = p.f(&y, &u);
+        let k2 = f(&y);
         for j in 0..7 {
             y[j] = x[j] + 0.5 * h * k2[j];
         }
-        let k3 = p.f(&y, &u);
+        let k3 = f(&y);
         for j in 0..7 {
             y[j] = x[j] + h * k3[j];
         }
-        let k4 = p.f(&y, &u);
+        let k4 = f(&y);
         for j in 0..7 {
             x[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
         }
@@ -159,8 +199,18 @@ fn hand_rk4<M: VehicleModel<State = [f64; 7], Input = [f64; 2]>>(
     x
 }
 
+/// A model under constant inputs, inlined into every stage.
+struct Held<'a, M: VehicleModel>(&'a M, M::Input);
+
+impl<M: VehicleModel> RightHandSide<M::State> for Held<'_, M> {
+    #[inline(always)]
+    fn eval(&mut self, _t: f64, x: &M::State) -> M::State {
+        self.0.derivative(x, &self.1)
+    }
+}
+
 fn run_model<M: VehicleModel>(model: &M, x0: M::State, u: M::Input) -> M::State {
-    integrate_fixed(&mut |_t, x: &M::State| model.derivative(x, &u), 0.0, x0, DURATION, STEP, true)
+    integrate_fixed(&mut Held(model, u), 0.0, x0, DURATION, STEP, true)
 }
 
 fn input_of<M: VehicleModel>(values: &[f64]) -> M::Input {
@@ -179,6 +229,42 @@ fn derivative_bench<M: VehicleModel>(c: &mut Criterion, name: &str, model: &M, u
     });
 }
 
+/// vdyn's `sin_cos` against the platform's: a chain of 1,000 dependent calls (latency)
+/// and 1,000 independent ones (throughput).
+fn elementary(c: &mut Criterion) {
+    let xs: Vec<f64> = (0..1000).map(|i| -3.0 + 6.0 * i as f64 / 1000.0).collect();
+    let mut group = c.benchmark_group("elementary_1000_calls");
+    group.bench_function("sin_cos_vdyn_independent", |b| {
+        b.iter(|| {
+            black_box(&xs)
+                .iter()
+                .map(|&x| {
+                    let (s, c) = vdyn::math::sin_cos(x);
+                    s + c
+                })
+                .sum::<f64>()
+        })
+    });
+    group.bench_function("sin_cos_libm_independent", |b| {
+        b.iter(|| {
+            black_box(&xs)
+                .iter()
+                .map(|&x| {
+                    let (s, c) = x.sin_cos();
+                    s + c
+                })
+                .sum::<f64>()
+        })
+    });
+    group.bench_function("sin_cos_vdyn_chain", |b| {
+        b.iter(|| (0..1000).fold(black_box(0.3_f64), |x, _| vdyn::math::sin_cos(x).0 + 0.5))
+    });
+    group.bench_function("sin_cos_libm_chain", |b| {
+        b.iter(|| (0..1000).fold(black_box(0.3_f64), |x, _| x.sin_cos().0 + 0.5))
+    });
+    group.finish();
+}
+
 fn derivatives(c: &mut Criterion) {
     let v = bmw();
     let truck = Vehicle::preset("semi-trailer-truck").expect("preset");
@@ -188,6 +274,9 @@ fn derivatives(c: &mut Criterion) {
     derivative_bench(c, "st", &SingleTrack::new(&v).expect("st"), &INPUT);
     derivative_bench(c, "std", &SingleTrackDrift::new(&v).expect("std"), &INPUT);
     derivative_bench(c, "mb", &MultiBody::new(&v).expect("mb"), &INPUT);
+    let parity = vdyn::models::Arithmetic::Parity;
+    derivative_bench(c, "mb_parity", &MultiBody::new(&v).expect("mb").with_arithmetic(parity), &INPUT);
+    derivative_bench(c, "st_parity", &SingleTrack::new(&v).expect("st").with_arithmetic(parity), &INPUT);
     derivative_bench(c, "rigid6", &RigidBody6::new(&v).expect("rigid6"), &[100.0, 0.0, 0.0, 0.0, 0.0, 10.0]);
 }
 
@@ -198,13 +287,18 @@ fn runs(c: &mut Criterion) {
     group.sample_size(20);
     let bare = BareSt::of(&v);
     group.bench_function("st_bare_loop_baseline", |b| {
-        b.iter(|| bare_loop(black_box(&bare), CORE, INPUT, n, STEP))
+        b.iter(|| bare_loop::<true>(black_box(&bare), CORE, black_box(INPUT), n, STEP))
+    });
+    group.bench_function("st_bare_loop_published_expressions_libm", |b| {
+        b.iter(|| bare_loop::<false>(black_box(&bare), CORE, black_box(INPUT), n, STEP))
     });
     let st = SingleTrack::new(&v).expect("st");
     let x0 = st.init(&CORE).expect("init");
-    group.bench_function("st", |b| b.iter(|| run_model(black_box(&st), x0, INPUT)));
+    group.bench_function("st", |b| b.iter(|| run_model(black_box(&st), x0, black_box(INPUT))));
+    let st_parity = st.with_arithmetic(vdyn::models::Arithmetic::Parity);
+    group.bench_function("st_parity", |b| b.iter(|| run_model(black_box(&st_parity), x0, black_box(INPUT))));
     group.bench_function("st_model_in_hand_written_rk4", |b| {
-        b.iter(|| hand_rk4(black_box(&st), x0, INPUT, n, STEP))
+        b.iter(|| hand_rk4(black_box(&st), x0, black_box(INPUT), n, STEP))
     });
     // The whole simulation engine (input handling, finiteness checks, recording every 100 steps).
     let spec = RunSpec {
@@ -219,7 +313,7 @@ fn runs(c: &mut Criterion) {
     });
     let mb = MultiBody::new(&v).expect("mb");
     let x0 = mb.init(&CORE).expect("init");
-    group.bench_function("mb", |b| b.iter(|| run_model(black_box(&mb), x0, INPUT)));
+    group.bench_function("mb", |b| b.iter(|| run_model(black_box(&mb), x0, black_box(INPUT))));
     group.bench_function("mb_simulate_engine", |b| {
         b.iter(|| simulate(black_box(&mb), x0, &spec, G).expect("run").rows.len())
     });
@@ -230,6 +324,6 @@ criterion_group! {
     name = benches;
     config = Criterion::default().warm_up_time(std::time::Duration::from_millis(500))
         .measurement_time(std::time::Duration::from_secs(3));
-    targets = derivatives, runs
+    targets = elementary, derivatives, runs
 }
 criterion_main!(benches);

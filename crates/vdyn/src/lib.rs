@@ -29,6 +29,7 @@
 pub mod frames;
 pub mod integrate;
 pub mod kinematics;
+pub mod math;
 pub mod models;
 pub mod quantity_serde;
 pub mod sim;

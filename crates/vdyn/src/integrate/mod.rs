@@ -69,6 +69,21 @@ pub enum IntegrateError {
     },
 }
 
+/// A right-hand side ẏ = f(t, y). Every closure `FnMut(f64, &S) -> S` is one; a struct with an
+/// `#[inline(always)]` [`RightHandSide::eval`] guarantees that the model is inlined into each
+/// stage (the simulation engine uses one: closures are inlined at the compiler's discretion).
+pub trait RightHandSide<S> {
+    /// ẏ at (t, y).
+    fn eval(&mut self, t: f64, y: &S) -> S;
+}
+
+impl<S, F: FnMut(f64, &S) -> S> RightHandSide<S> for F {
+    #[inline(always)]
+    fn eval(&mut self, t: f64, y: &S) -> S {
+        self(t, y)
+    }
+}
+
 #[inline]
 fn axpy<S: StateVector>(y: &S, terms: &[(f64, &S)]) -> S {
     let mut out = *y;
@@ -89,8 +104,8 @@ fn check_finite<S: StateVector>(t: f64, y: &S) -> Result<(), IntegrateError> {
 
 /// One explicit Euler step: y₁ = y₀ + h f(t₀, y₀).
 #[inline]
-pub fn euler_step<S: StateVector>(f: &mut impl FnMut(f64, &S) -> S, t: f64, y: &S, h: f64) -> S {
-    let k1 = f(t, y);
+pub fn euler_step<S: StateVector>(f: &mut impl RightHandSide<S>, t: f64, y: &S, h: f64) -> S {
+    let k1 = f.eval(t, y);
     axpy(y, &[(h, &k1)])
 }
 
@@ -103,8 +118,8 @@ pub fn euler_step_from<S: StateVector>(y: &S, k1: &S, h: f64) -> S {
 /// One classic RK4 step: k₁ = f(t, y), k₂ = f(t + h/2, y + h k₁/2), k₃ = f(t + h/2, y + h k₂/2),
 /// k₄ = f(t + h, y + h k₃), y₁ = y + h (k₁ + 2k₂ + 2k₃ + k₄)/6.
 #[inline]
-pub fn rk4_step<S: StateVector>(f: &mut impl FnMut(f64, &S) -> S, t: f64, y: &S, h: f64) -> S {
-    let k1 = f(t, y);
+pub fn rk4_step<S: StateVector>(f: &mut impl RightHandSide<S>, t: f64, y: &S, h: f64) -> S {
+    let k1 = f.eval(t, y);
     rk4_step_from(f, t, y, &k1, h)
 }
 
@@ -112,12 +127,19 @@ pub fn rk4_step<S: StateVector>(f: &mut impl FnMut(f64, &S) -> S, t: f64, y: &S,
 /// f(t₁, y₁) anyway (for dense output or events) passes it on as the next step's k₁, so that
 /// each step costs four evaluations of f, not five.
 #[inline]
-pub fn rk4_step_from<S: StateVector>(f: &mut impl FnMut(f64, &S) -> S, t: f64, y: &S, k1: &S, h: f64) -> S {
+pub fn rk4_step_from<S: StateVector>(f: &mut impl RightHandSide<S>, t: f64, y: &S, k1: &S, h: f64) -> S {
     let k1 = *k1;
-    let k2 = f(t + 0.5 * h, &axpy(y, &[(0.5 * h, &k1)]));
-    let k3 = f(t + 0.5 * h, &axpy(y, &[(0.5 * h, &k2)]));
-    let k4 = f(t + h, &axpy(y, &[(h, &k3)]));
-    axpy(y, &[(h / 6.0, &k1), (h / 3.0, &k2), (h / 3.0, &k3), (h / 6.0, &k4)])
+    let k2 = f.eval(t + 0.5 * h, &axpy(y, &[(0.5 * h, &k1)]));
+    let k3 = f.eval(t + 0.5 * h, &axpy(y, &[(0.5 * h, &k2)]));
+    let k4 = f.eval(t + h, &axpy(y, &[(h, &k3)]));
+    // y + h/6 (k₁ + 2k₂ + 2k₃ + k₄), in this order: the textbook's (and CommonRoad's) rounding.
+    let mut out = *y;
+    let sixth = h / 6.0;
+    for (i, o) in out.as_mut().iter_mut().enumerate() {
+        let (a, b, c, d) = (k1.as_ref()[i], k2.as_ref()[i], k3.as_ref()[i], k4.as_ref()[i]);
+        *o += sixth * (a + 2.0 * b + 2.0 * c + d);
+    }
+    out
 }
 
 /// The cubic Hermite interpolant between (t₀, y₀, ẏ₀) and (t₁, y₁, ẏ₁), third order accurate;
@@ -143,7 +165,7 @@ pub fn hermite<S: StateVector>(t0: f64, y0: &S, d0: &S, t1: f64, y1: &S, d1: &S,
 /// Fixed-step integration from `t0` to `t_end` with steps of `h` (the last one shortened to land
 /// exactly on `t_end`). Returns the final state. `rk4 = false` uses explicit Euler.
 pub fn integrate_fixed<S: StateVector>(
-    f: &mut impl FnMut(f64, &S) -> S,
+    f: &mut impl RightHandSide<S>,
     t0: f64,
     y0: S,
     t_end: f64,
@@ -154,8 +176,10 @@ pub fn integrate_fixed<S: StateVector>(
     let mut y = y0;
     let n = fixed_step_count(t_end - t0, h);
     for i in 0..n {
-        let t_next = if i + 1 == n { t_end } else { t0 + (i + 1) as f64 * h };
-        let hi = t_next - t;
+        // Every step is exactly h but the last, which lands on t_end.
+        let last = i + 1 == n;
+        let t_next = if last { t_end } else { t0 + (i + 1) as f64 * h };
+        let hi = if last { t_end - t } else { h };
         y = if rk4 { rk4_step(f, t, &y, hi) } else { euler_step(f, t, &y, hi) };
         t = t_next;
     }
@@ -288,14 +312,14 @@ pub struct Dopri5<S: StateVector> {
 impl<S: StateVector> Dopri5<S> {
     /// Starts at (t0, y0).
     pub fn new(
-        f: &mut impl FnMut(f64, &S) -> S,
+        f: &mut impl RightHandSide<S>,
         t0: f64,
         y0: S,
         settings: Dopri5Settings,
     ) -> Result<Self, IntegrateError> {
         settings.validate()?;
         check_finite(t0, &y0)?;
-        let k1 = f(t0, &y0);
+        let k1 = f.eval(t0, &y0);
         check_finite(t0, &k1)?;
         let h = match settings.first_step {
             Some(h) => h,
@@ -354,7 +378,7 @@ impl<S: StateVector> Dopri5<S> {
     }
 
     /// Takes one accepted step, never past `t_stop`. Returns the new time.
-    pub fn step(&mut self, f: &mut impl FnMut(f64, &S) -> S, t_stop: f64) -> Result<f64, IntegrateError> {
+    pub fn step(&mut self, f: &mut impl RightHandSide<S>, t_stop: f64) -> Result<f64, IntegrateError> {
         let s = self.settings;
         let mut reject_streak = false;
         loop {
@@ -371,19 +395,21 @@ impl<S: StateVector> Dopri5<S> {
                 return Err(IntegrateError::StepSizeTooSmall { time: self.t, step: h, min_step: s.min_step });
             }
             let (t, y, k1) = (self.t, self.y, self.k1);
-            let k2 = f(t + C2 * h, &axpy(&y, &[(h * A21, &k1)]));
-            let k3 = f(t + C3 * h, &axpy(&y, &[(h * A31, &k1), (h * A32, &k2)]));
-            let k4 = f(t + C4 * h, &axpy(&y, &[(h * A41, &k1), (h * A42, &k2), (h * A43, &k3)]));
-            let k5 =
-                f(t + C5 * h, &axpy(&y, &[(h * A51, &k1), (h * A52, &k2), (h * A53, &k3), (h * A54, &k4)]));
-            let k6 = f(
+            let k2 = f.eval(t + C2 * h, &axpy(&y, &[(h * A21, &k1)]));
+            let k3 = f.eval(t + C3 * h, &axpy(&y, &[(h * A31, &k1), (h * A32, &k2)]));
+            let k4 = f.eval(t + C4 * h, &axpy(&y, &[(h * A41, &k1), (h * A42, &k2), (h * A43, &k3)]));
+            let k5 = f.eval(
+                t + C5 * h,
+                &axpy(&y, &[(h * A51, &k1), (h * A52, &k2), (h * A53, &k3), (h * A54, &k4)]),
+            );
+            let k6 = f.eval(
                 t + h,
                 &axpy(&y, &[(h * A61, &k1), (h * A62, &k2), (h * A63, &k3), (h * A64, &k4), (h * A65, &k5)]),
             );
             let y1 =
                 axpy(&y, &[(h * A71, &k1), (h * A73, &k3), (h * A74, &k4), (h * A75, &k5), (h * A76, &k6)]);
             let t1 = if last { t_stop } else { t + h };
-            let k7 = f(t1, &y1);
+            let k7 = f.eval(t1, &y1);
             self.evaluations += 6;
             let mut sum = 0.0;
             let mut finite = true;
@@ -480,7 +506,7 @@ impl<S: StateVector> Dopri5<S> {
     }
 
     /// Steps until `t_end` is reached exactly. Returns the final state.
-    pub fn advance_to(&mut self, f: &mut impl FnMut(f64, &S) -> S, t_end: f64) -> Result<S, IntegrateError> {
+    pub fn advance_to(&mut self, f: &mut impl RightHandSide<S>, t_end: f64) -> Result<S, IntegrateError> {
         let mut n = 0;
         while self.t < t_end {
             self.step(f, t_end)?;

@@ -79,6 +79,24 @@ impl InputLimits {
         }
     }
 
+    /// [`InputLimits::acceleration`] with the power limit a_max v_S/v computed as a_max v_S ·
+    /// `inv_v` from a known reciprocal `inv_v` = 1/v (the fast models have it anyway): the same
+    /// cases in the same order, the limit within a rounding of CommonRoad's.
+    #[inline(always)]
+    pub fn acceleration_given_inverse_speed(&self, v: f64, inv_v: f64, accel: f64) -> f64 {
+        let pos_limit =
+            if v > self.switch_speed { self.accel_max * self.switch_speed * inv_v } else { self.accel_max };
+        if (v <= self.speed_min && accel <= 0.0) || (v >= self.speed_max && accel >= 0.0) {
+            0.0
+        } else if accel <= -self.accel_max {
+            -self.accel_max
+        } else if accel >= pos_limit {
+            pos_limit
+        } else {
+            accel
+        }
+    }
+
     /// Both constraints: `[steering rate, acceleration]` applied at (δ, v).
     #[inline]
     pub fn apply(&self, steer: f64, v: f64, u: &[f64; 2]) -> [f64; 2] {

@@ -51,8 +51,9 @@
 use super::constraints::InputLimits;
 use super::ks::{INPUTS, STEER, X, Y, YAW, YAW_RATE, ks_cog, ks_cog_beta_yaw};
 use super::st::G;
-use super::{ModelError, ModelInfo, Signal, StandardOutputs, VehicleModel, need, need_group};
+use super::{Arithmetic, ModelError, ModelInfo, Signal, StandardOutputs, VehicleModel, need, need_group};
 use crate::Vehicle;
+use crate::math::{Elementary, ElementaryExt, Identities, Platform};
 use crate::tire::pac2002 as tire;
 use crate::vehicle::Pac2002Coefficients;
 
@@ -141,6 +142,8 @@ pub struct MultiBody {
     pub e_r: f64,
     pub tire: Pac2002Coefficients,
     pub limits: InputLimits,
+    /// How to evaluate the right-hand side ([`Arithmetic::Fast`] unless asked otherwise).
+    pub arithmetic: Arithmetic,
 }
 
 impl MultiBody {
@@ -188,7 +191,14 @@ impl MultiBody {
             e_r: mb.roll_steer_quadratic_rear,
             tire: tire.clone(),
             limits: InputLimits::of(v),
+            arithmetic: Arithmetic::Fast,
         })
+    }
+
+    /// The same model with another way of evaluating it.
+    pub fn with_arithmetic(mut self, arithmetic: Arithmetic) -> Self {
+        self.arithmetic = arithmetic;
+        self
     }
 }
 
@@ -211,8 +221,8 @@ impl MultiBody {
 }
 
 /// atan(num/den), with den = 0 defined (±π/2, or 0 for 0/0) where CommonRoad raises.
-fn atan_ratio(num: f64, den: f64) -> f64 {
-    if den == 0.0 && num == 0.0 { 0.0 } else { (num / den).atan() }
+fn atan_ratio<E: Elementary>(num: f64, den: f64) -> f64 {
+    if den == 0.0 && num == 0.0 { 0.0 } else { E::atan(num / den) }
 }
 
 /// Slip ratio 1 − R_w ω / u_w, zero where CommonRoad divides by a zero wheel speed.
@@ -220,33 +230,35 @@ fn slip_ratio(r_w: f64, omega: f64, u_w: f64) -> f64 {
     if u_w == 0.0 { 0.0 } else { 1.0 - r_w * omega / u_w }
 }
 
-impl VehicleModel for MultiBody {
-    type State = [f64; 29];
-    type Input = [f64; 2];
-
-    fn info(&self) -> &'static ModelInfo {
-        &INFO
-    }
-
+impl MultiBody {
     #[allow(clippy::too_many_lines)]
-    #[inline]
-    fn derivative(&self, x: &[f64; 29], u: &[f64; 2]) -> [f64; 29] {
+    #[inline(always)]
+    /// The right-hand side with the elementary functions `E`.
+    fn derivative_in<E: Elementary>(&self, x: &[f64; 29], u: &[f64; 2]) -> [f64; 29] {
         let p = self;
         let pt = &self.tire;
         let u = p.limits.apply(x[2], x[3], u);
         let low = x[3].abs() < 0.1;
-        let beta = if low { 0.0 } else { (x[10] / x[3]).atan() };
+        let beta = if low { 0.0 } else { (x[10] / x[3]).atan_in::<E>() };
         let vel = (x[3] * x[3] + x[10] * x[10]).sqrt();
 
         // Vertical tire forces.
-        let f_z_lf = (x[16] + p.r_w * (x[13].cos() - 1.0) - 0.5 * p.t_f * x[13].sin()) * p.k_zt;
-        let f_z_rf = (x[16] + p.r_w * (x[13].cos() - 1.0) + 0.5 * p.t_f * x[13].sin()) * p.k_zt;
-        let f_z_lr = (x[21] + p.r_w * (x[18].cos() - 1.0) - 0.5 * p.t_r * x[18].sin()) * p.k_zt;
-        let f_z_rr = (x[21] + p.r_w * (x[18].cos() - 1.0) + 0.5 * p.t_r * x[18].sin()) * p.k_zt;
+        let f_z_lf =
+            (x[16] + p.r_w * (x[13].cos_in::<E>() - 1.0) - 0.5 * p.t_f * x[13].sin_in::<E>()) * p.k_zt;
+        let f_z_rf =
+            (x[16] + p.r_w * (x[13].cos_in::<E>() - 1.0) + 0.5 * p.t_f * x[13].sin_in::<E>()) * p.k_zt;
+        let f_z_lr =
+            (x[21] + p.r_w * (x[18].cos_in::<E>() - 1.0) - 0.5 * p.t_r * x[18].sin_in::<E>()) * p.k_zt;
+        let f_z_rr =
+            (x[21] + p.r_w * (x[18].cos_in::<E>() - 1.0) + 0.5 * p.t_r * x[18].sin_in::<E>()) * p.k_zt;
 
         // Wheel longitudinal speeds, clipped at zero.
-        let u_w_lf = ((x[3] + 0.5 * p.t_f * x[5]) * x[2].cos() + (x[10] + p.a * x[5]) * x[2].sin()).max(0.0);
-        let u_w_rf = ((x[3] - 0.5 * p.t_f * x[5]) * x[2].cos() + (x[10] + p.a * x[5]) * x[2].sin()).max(0.0);
+        let u_w_lf = ((x[3] + 0.5 * p.t_f * x[5]) * x[2].cos_in::<E>()
+            + (x[10] + p.a * x[5]) * x[2].sin_in::<E>())
+        .max(0.0);
+        let u_w_rf = ((x[3] - 0.5 * p.t_f * x[5]) * x[2].cos_in::<E>()
+            + (x[10] + p.a * x[5]) * x[2].sin_in::<E>())
+        .max(0.0);
         let u_w_lr = (x[3] + 0.5 * p.t_r * x[5]).max(0.0);
         let u_w_rr = (x[3] - 0.5 * p.t_r * x[5]).max(0.0);
 
@@ -266,16 +278,16 @@ impl VehicleModel for MultiBody {
             let nf = x[10] + p.a * x[5] - x[14] * (p.r_w - x[16]);
             let nr = x[10] - p.b * x[5] - x[19] * (p.r_w - x[21]);
             (
-                atan_ratio(nf, x[3] + 0.5 * p.t_f * x[5]) - x[2],
-                atan_ratio(nf, x[3] - 0.5 * p.t_f * x[5]) - x[2],
-                atan_ratio(nr, x[3] + 0.5 * p.t_r * x[5]),
-                atan_ratio(nr, x[3] - 0.5 * p.t_r * x[5]),
+                atan_ratio::<E>(nf, x[3] + 0.5 * p.t_f * x[5]) - x[2],
+                atan_ratio::<E>(nf, x[3] - 0.5 * p.t_f * x[5]) - x[2],
+                atan_ratio::<E>(nr, x[3] + 0.5 * p.t_r * x[5]),
+                atan_ratio::<E>(nr, x[3] - 0.5 * p.t_r * x[5]),
             )
         };
 
         // Suspension deflections and their rates.
-        let zf = (p.h_s - p.r_w + x[16] - x[11]) / x[6].cos() - p.h_s + p.r_w + p.a * x[8];
-        let zr = (p.h_s - p.r_w + x[21] - x[11]) / x[6].cos() - p.h_s + p.r_w - p.b * x[8];
+        let zf = (p.h_s - p.r_w + x[16] - x[11]) / x[6].cos_in::<E>() - p.h_s + p.r_w + p.a * x[8];
+        let zr = (p.h_s - p.r_w + x[21] - x[11]) / x[6].cos_in::<E>() - p.h_s + p.r_w - p.b * x[8];
         let z_slf = zf + 0.5 * (x[6] - x[13]) * p.t_f;
         let z_srf = zf - 0.5 * (x[6] - x[13]) * p.t_f;
         let z_slr = zr + 0.5 * (x[6] - x[18]) * p.t_r;
@@ -292,22 +304,22 @@ impl VehicleModel for MultiBody {
         let gamma_rr = x[6] - p.d_r * z_srr - p.e_r * z_srr * z_srr;
 
         // Tire forces.
-        let f0_x_lf = tire::longitudinal(s_lf, gamma_lf, f_z_lf, pt);
-        let f0_x_rf = tire::longitudinal(s_rf, gamma_rf, f_z_rf, pt);
-        let f0_x_lr = tire::longitudinal(s_lr, gamma_lr, f_z_lr, pt);
-        let f0_x_rr = tire::longitudinal(s_rr, gamma_rr, f_z_rr, pt);
-        let (f0_y_lf, mu_y_lf) = tire::lateral(alpha_lf, gamma_lf, f_z_lf, pt);
-        let (f0_y_rf, mu_y_rf) = tire::lateral(alpha_rf, gamma_rf, f_z_rf, pt);
-        let (f0_y_lr, mu_y_lr) = tire::lateral(alpha_lr, gamma_lr, f_z_lr, pt);
-        let (f0_y_rr, mu_y_rr) = tire::lateral(alpha_rr, gamma_rr, f_z_rr, pt);
-        let f_x_lf = tire::longitudinal_combined(s_lf, alpha_lf, f0_x_lf, pt);
-        let f_x_rf = tire::longitudinal_combined(s_rf, alpha_rf, f0_x_rf, pt);
-        let f_x_lr = tire::longitudinal_combined(s_lr, alpha_lr, f0_x_lr, pt);
-        let f_x_rr = tire::longitudinal_combined(s_rr, alpha_rr, f0_x_rr, pt);
-        let f_y_lf = tire::lateral_combined(s_lf, alpha_lf, gamma_lf, mu_y_lf, f_z_lf, f0_y_lf, pt);
-        let f_y_rf = tire::lateral_combined(s_rf, alpha_rf, gamma_rf, mu_y_rf, f_z_rf, f0_y_rf, pt);
-        let f_y_lr = tire::lateral_combined(s_lr, alpha_lr, gamma_lr, mu_y_lr, f_z_lr, f0_y_lr, pt);
-        let f_y_rr = tire::lateral_combined(s_rr, alpha_rr, gamma_rr, mu_y_rr, f_z_rr, f0_y_rr, pt);
+        let f0_x_lf = tire::longitudinal_in::<E>(s_lf, gamma_lf, f_z_lf, pt);
+        let f0_x_rf = tire::longitudinal_in::<E>(s_rf, gamma_rf, f_z_rf, pt);
+        let f0_x_lr = tire::longitudinal_in::<E>(s_lr, gamma_lr, f_z_lr, pt);
+        let f0_x_rr = tire::longitudinal_in::<E>(s_rr, gamma_rr, f_z_rr, pt);
+        let (f0_y_lf, mu_y_lf) = tire::lateral_in::<E>(alpha_lf, gamma_lf, f_z_lf, pt);
+        let (f0_y_rf, mu_y_rf) = tire::lateral_in::<E>(alpha_rf, gamma_rf, f_z_rf, pt);
+        let (f0_y_lr, mu_y_lr) = tire::lateral_in::<E>(alpha_lr, gamma_lr, f_z_lr, pt);
+        let (f0_y_rr, mu_y_rr) = tire::lateral_in::<E>(alpha_rr, gamma_rr, f_z_rr, pt);
+        let f_x_lf = tire::longitudinal_combined_in::<E>(s_lf, alpha_lf, f0_x_lf, pt);
+        let f_x_rf = tire::longitudinal_combined_in::<E>(s_rf, alpha_rf, f0_x_rf, pt);
+        let f_x_lr = tire::longitudinal_combined_in::<E>(s_lr, alpha_lr, f0_x_lr, pt);
+        let f_x_rr = tire::longitudinal_combined_in::<E>(s_rr, alpha_rr, f0_x_rr, pt);
+        let f_y_lf = tire::lateral_combined_in::<E>(s_lf, alpha_lf, gamma_lf, mu_y_lf, f_z_lf, f0_y_lf, pt);
+        let f_y_rf = tire::lateral_combined_in::<E>(s_rf, alpha_rf, gamma_rf, mu_y_rf, f_z_rf, f0_y_rf, pt);
+        let f_y_lr = tire::lateral_combined_in::<E>(s_lr, alpha_lr, gamma_lr, mu_y_lr, f_z_lr, f0_y_lr, pt);
+        let f_y_rr = tire::lateral_combined_in::<E>(s_rr, alpha_rr, gamma_rr, mu_y_rr, f_z_rr, f0_y_rr, pt);
 
         // Compliant joint equations.
         let delta_z_f = p.h_s - p.r_w + x[16] - x[11];
@@ -320,14 +332,20 @@ impl VehicleModel for MultiBody {
         let dot_delta_z_r = x[22] - x[12];
         let dot_delta_y_f = x[10] + p.a * x[5] - x[15];
         let dot_delta_y_r = x[10] - p.b * x[5] - x[20];
-        let delta_f = delta_z_f * x[6].sin() - x[27] * x[6].cos() - (p.h_raf - p.r_w) * delta_phi_f.sin();
-        let delta_r = delta_z_r * x[6].sin() - x[28] * x[6].cos() - (p.h_rar - p.r_w) * delta_phi_r.sin();
-        let dot_delta_f = (delta_z_f * x[6].cos() + x[27] * x[6].sin()) * x[7] + dot_delta_z_f * x[6].sin()
-            - dot_delta_y_f * x[6].cos()
-            - (p.h_raf - p.r_w) * delta_phi_f.cos() * dot_delta_phi_f;
-        let dot_delta_r = (delta_z_r * x[6].cos() + x[28] * x[6].sin()) * x[7] + dot_delta_z_r * x[6].sin()
-            - dot_delta_y_r * x[6].cos()
-            - (p.h_rar - p.r_w) * delta_phi_r.cos() * dot_delta_phi_r;
+        let delta_f = delta_z_f * x[6].sin_in::<E>()
+            - x[27] * x[6].cos_in::<E>()
+            - (p.h_raf - p.r_w) * delta_phi_f.sin_in::<E>();
+        let delta_r = delta_z_r * x[6].sin_in::<E>()
+            - x[28] * x[6].cos_in::<E>()
+            - (p.h_rar - p.r_w) * delta_phi_r.sin_in::<E>();
+        let dot_delta_f = (delta_z_f * x[6].cos_in::<E>() + x[27] * x[6].sin_in::<E>()) * x[7]
+            + dot_delta_z_f * x[6].sin_in::<E>()
+            - dot_delta_y_f * x[6].cos_in::<E>()
+            - (p.h_raf - p.r_w) * delta_phi_f.cos_in::<E>() * dot_delta_phi_f;
+        let dot_delta_r = (delta_z_r * x[6].cos_in::<E>() + x[28] * x[6].sin_in::<E>()) * x[7]
+            + dot_delta_z_r * x[6].sin_in::<E>()
+            - dot_delta_y_r * x[6].cos_in::<E>()
+            - (p.h_rar - p.r_w) * delta_phi_r.cos_in::<E>() * dot_delta_phi_r;
         let f_raf = delta_f * p.k_ras + dot_delta_f * p.k_rad;
         let f_rar = delta_r * p.k_ras + dot_delta_r * p.k_rad;
 
@@ -340,8 +358,8 @@ impl VehicleModel for MultiBody {
         let f_srr = static_r - z_srr * p.k_sr - dz_srr * p.k_sdr - (x[6] - x[18]) * p.k_tsr / p.t_r;
 
         // Sums of forces and moments.
-        let (sd, cd) = x[2].sin_cos();
-        let (sr, cr) = x[6].sin_cos();
+        let (sd, cd) = x[2].sin_cos_in::<E>();
+        let (sr, cr) = x[6].sin_cos_in::<E>();
         let sum_x = f_x_lr + f_x_rr + (f_x_lf + f_x_rf) * cd - (f_y_lf + f_y_rf) * sd;
         let sum_n = (f_y_lf + f_y_rf) * p.a * cd
             + (f_x_lf + f_x_rf) * p.a * sd
@@ -353,18 +371,18 @@ impl VehicleModel for MultiBody {
         let sum_l = 0.5 * f_slf * p.t_f + 0.5 * f_slr * p.t_r
             - 0.5 * f_srf * p.t_f
             - 0.5 * f_srr * p.t_r
-            - f_raf / cr * (p.h_s - x[11] - p.r_w + x[16] - (p.h_raf - p.r_w) * x[13].cos())
-            - f_rar / cr * (p.h_s - x[11] - p.r_w + x[21] - (p.h_rar - p.r_w) * x[18].cos());
+            - f_raf / cr * (p.h_s - x[11] - p.r_w + x[16] - (p.h_raf - p.r_w) * x[13].cos_in::<E>())
+            - f_rar / cr * (p.h_s - x[11] - p.r_w + x[21] - (p.h_rar - p.r_w) * x[18].cos_in::<E>());
         let sum_z_s = (f_slf + f_slr + f_srf + f_srr) * cr - (f_raf + f_rar) * sr;
         let sum_m_s = p.a * (f_slf + f_srf) - p.b * (f_slr + f_srr)
             + ((f_x_lf + f_x_rf) * cd - (f_y_lf + f_y_rf) * sd + f_x_lr + f_x_rr) * (p.h_s - x[11]);
         let sum_l_uf = 0.5 * f_srf * p.t_f - 0.5 * f_slf * p.t_f - f_raf * (p.h_raf - p.r_w)
-            + f_z_lf * (p.r_w * x[13].sin() + 0.5 * p.t_f * x[13].cos() - p.k_lt * f_y_lf)
-            - f_z_rf * (-p.r_w * x[13].sin() + 0.5 * p.t_f * x[13].cos() + p.k_lt * f_y_rf)
+            + f_z_lf * (p.r_w * x[13].sin_in::<E>() + 0.5 * p.t_f * x[13].cos_in::<E>() - p.k_lt * f_y_lf)
+            - f_z_rf * (-p.r_w * x[13].sin_in::<E>() + 0.5 * p.t_f * x[13].cos_in::<E>() + p.k_lt * f_y_rf)
             - ((f_y_lf + f_y_rf) * cd + (f_x_lf + f_x_rf) * sd) * (p.r_w - x[16]);
         let sum_l_ur = 0.5 * f_srr * p.t_r - 0.5 * f_slr * p.t_r - f_rar * (p.h_rar - p.r_w)
-            + f_z_lr * (p.r_w * x[18].sin() + 0.5 * p.t_r * x[18].cos() - p.k_lt * f_y_lr)
-            - f_z_rr * (-p.r_w * x[18].sin() + 0.5 * p.t_r * x[18].cos() + p.k_lt * f_y_rr)
+            + f_z_lr * (p.r_w * x[18].sin_in::<E>() + 0.5 * p.t_r * x[18].cos_in::<E>() - p.k_lt * f_y_lr)
+            - f_z_rr * (-p.r_w * x[18].sin_in::<E>() + 0.5 * p.t_r * x[18].cos_in::<E>() + p.k_lt * f_y_rr)
             - (f_y_lr + f_y_rr) * (p.r_w - x[21]);
         let sum_z_uf = f_z_lf + f_z_rf + f_raf * sr - (f_slf + f_srf) * cr;
         let sum_z_ur = f_z_lr + f_z_rr + f_rar * sr - (f_slr + f_srr) * cr;
@@ -379,8 +397,8 @@ impl VehicleModel for MultiBody {
             f[..5].copy_from_slice(&ks);
             f[5] = dd_psi;
         } else {
-            f[0] = (beta + x[4]).cos() * vel;
-            f[1] = (beta + x[4]).sin() * vel;
+            f[0] = (beta + x[4]).cos_in::<E>() * vel;
+            f[1] = (beta + x[4]).sin_in::<E>() * vel;
             f[2] = u[0];
             f[3] = 1.0 / p.m * sum_x + x[5] * x[10];
             f[4] = x[5];
@@ -418,6 +436,23 @@ impl VehicleModel for MultiBody {
         f[27] = dot_delta_y_f;
         f[28] = dot_delta_y_r;
         f
+    }
+}
+
+impl VehicleModel for MultiBody {
+    type State = [f64; 29];
+    type Input = [f64; 2];
+
+    fn info(&self) -> &'static ModelInfo {
+        &INFO
+    }
+
+    #[inline]
+    fn derivative(&self, x: &[f64; 29], u: &[f64; 2]) -> [f64; 29] {
+        match self.arithmetic {
+            Arithmetic::Fast => self.derivative_in::<Identities>(x, u),
+            Arithmetic::Parity => self.derivative_in::<Platform>(x, u),
+        }
     }
 
     /// The steering angle is state 3 (CommonRoad's x₃ = δ).

@@ -83,6 +83,22 @@ pub mod st;
 #[path = "std.rs"]
 pub mod std_drift;
 
+/// How a model evaluates its right-hand side.
+///
+/// Both evaluate the same equations; they differ in rounding only (measured in
+/// `tests/commonroad_parity.rs`: within 10⁻¹³ relative of each other and of CommonRoad).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Arithmetic {
+    /// For speed (the default): parameter groups formed once, one reciprocal where the published
+    /// expressions divide repeatedly, and vdyn's own [`crate::math`] kernels for `sin`, `cos` and
+    /// `atan`.
+    #[default]
+    Fast,
+    /// CommonRoad 3.0.2's expressions in CommonRoad's order of operations, with the platform's
+    /// `libm`: bit-identical to the Python package on the same platform.
+    Parity,
+}
+
 /// A fixed-size state or input vector (`[f64; N]`).
 pub trait StateVector:
     Copy + Debug + PartialEq + Send + Sync + 'static + AsRef<[f64]> + AsMut<[f64]>

@@ -26,7 +26,7 @@
 
 use super::constraints::InputLimits;
 use super::ks::{INPUTS, SLIP, STEER, X, Y, YAW, YAW_RATE, ks_cog, ks_cog_beta_yaw};
-use super::{ModelError, ModelInfo, Signal, StandardOutputs, VehicleModel, need, need_group};
+use super::{Arithmetic, ModelError, ModelInfo, Signal, StandardOutputs, VehicleModel, need, need_group};
 use crate::Vehicle;
 
 /// CommonRoad's gravity constant [m/s²].
@@ -73,6 +73,8 @@ pub struct SingleTrack {
     pub limits: InputLimits,
     /// How to treat low speed.
     pub low_speed: LowSpeed,
+    /// How to evaluate the right-hand side ([`Arithmetic::Fast`] unless asked otherwise).
+    pub arithmetic: Arithmetic,
 }
 
 /// Low-speed handling of the `st` model.
@@ -97,6 +99,37 @@ impl SingleTrack {
         self
     }
 
+    /// The same model with another way of evaluating it.
+    pub fn with_arithmetic(mut self, arithmetic: Arithmetic) -> Self {
+        self.arithmetic = arithmetic;
+        self
+    }
+
+    /// Every case but the fast dynamic one: low speed, the blend, parity arithmetic.
+    #[inline(never)]
+    fn derivative_general(&self, x: &[f64; 7], u: &[f64; 2]) -> [f64; 7] {
+        let u = self.limits.apply(x[2], x[3], u);
+        match self.low_speed {
+            LowSpeed::CommonRoad => {
+                if x[3].abs() < 0.1 {
+                    self.kinematic(x, &u)
+                } else {
+                    self.dynamic(x, &u, x[3])
+                }
+            }
+            LowSpeed::Blend => {
+                let w = 0.5 * (((x[3].abs() - 0.2) / 0.05).tanh() + 1.0);
+                let v = if x[3] < 0.0 { x[3].min(-0.1) } else { x[3].max(0.1) };
+                let (fd, fk) = (self.dynamic(x, &u, v), self.kinematic(x, &u));
+                let mut f = [0.0; 7];
+                for k in 0..7 {
+                    f[k] = w * fd[k] + (1.0 - w) * fk[k];
+                }
+                f
+            }
+        }
+    }
+
     fn kinematic(&self, x: &[f64; 7], u: &[f64; 2]) -> [f64; 7] {
         let lwb = self.lf + self.lr;
         let f = ks_cog(&self.limits, self.lr, lwb, x, u);
@@ -119,6 +152,34 @@ impl SingleTrack {
         [x[3] * (x[6] + x[4]).cos(), x[3] * (x[6] + x[4]).sin(), u[0], u[1], x[5], dd_psi, d_beta]
     }
 
+    /// The dynamic equations (|v| ≥ 0.1 m/s) in [`Arithmetic::Fast`]: the same equations as
+    /// [`SingleTrack::dynamic`] regrouped around one reciprocal 1/v, with F = C_Sf (g l_r − u₂h)
+    /// and R = C_Sr (g l_f + u₂h):
+    /// ψ̈ = μm/(I_z L)·(−(l_f² F + l_r² R) ψ̇/v + (l_r R − l_f F) β + l_f F δ),
+    /// β̇ = (μ/L·(l_r R − l_f F)/v² − 1) ψ̇ − μ/L·((R + F) β − F δ)/v,
+    /// and CommonRoad's power limit a_max v_S/v taken as a_max v_S · (1/v). The parameter groups
+    /// depend on the model alone, so the compiler hoists them out of an integration loop.
+    #[inline(always)]
+    fn dynamic_fast(&self, x: &[f64; 7], u: &[f64; 2]) -> [f64; 7] {
+        let (steer, v, yaw, yaw_rate, slip) = (x[2], x[3], x[4], x[5], x[6]);
+        let inv_v = 1.0 / v;
+        let l = &self.limits;
+        let rate = l.steering_rate(steer, u[0]);
+        let accel = l.acceleration_given_inverse_speed(v, inv_v, u[1]);
+        let (lf, lr) = (self.lf, self.lr);
+        let yaw_gain = self.mu * self.mass / (self.yaw_inertia * (lf + lr));
+        let slip_gain = self.mu / (lf + lr);
+        let front = self.c_sf * (G * lr - accel * self.h);
+        let rear = self.c_sr * (G * lf + accel * self.h);
+        let balance = lr * rear - lf * front;
+        let dd_psi = yaw_gain
+            * (balance * slip + lf * front * steer - (lf * lf * front + lr * lr * rear) * yaw_rate * inv_v);
+        let d_beta = (slip_gain * balance * inv_v * inv_v - 1.0) * yaw_rate
+            - slip_gain * ((rear + front) * slip - front * steer) * inv_v;
+        let (sin, cos) = crate::math::sin_cos(yaw + slip);
+        [v * cos, v * sin, rate, accel, yaw_rate, dd_psi, d_beta]
+    }
+
     /// Builds the model; needs mass, yaw inertia, `multibody.sprung_cg_height` and `[tire]`.
     pub fn new(v: &Vehicle) -> Result<Self, ModelError> {
         let tire = need_group(v, &v.tire, "tire", "the st model (μ = p_dy1, C_S = −p_ky1/p_dy1)")?;
@@ -134,6 +195,7 @@ impl SingleTrack {
             yaw_inertia: need(v, v.yaw_inertia, "yaw_inertia", "the st model")?,
             limits: InputLimits::of(v),
             low_speed: LowSpeed::CommonRoad,
+            arithmetic: Arithmetic::Fast,
         })
     }
 }
@@ -146,27 +208,14 @@ impl VehicleModel for SingleTrack {
         &INFO
     }
 
-    #[inline]
+    #[inline(always)]
     fn derivative(&self, x: &[f64; 7], u: &[f64; 2]) -> [f64; 7] {
-        let u = self.limits.apply(x[2], x[3], u);
-        match self.low_speed {
-            LowSpeed::CommonRoad => {
-                if x[3].abs() < 0.1 {
-                    self.kinematic(x, &u)
-                } else {
-                    self.dynamic(x, &u, x[3])
-                }
-            }
-            LowSpeed::Blend => {
-                let w = 0.5 * (((x[3].abs() - 0.2) / 0.05).tanh() + 1.0);
-                let v = if x[3] < 0.0 { x[3].min(-0.1) } else { x[3].max(0.1) };
-                let (fd, fk) = (self.dynamic(x, &u, v), self.kinematic(x, &u));
-                let mut f = [0.0; 7];
-                for k in 0..7 {
-                    f[k] = w * fd[k] + (1.0 - w) * fk[k];
-                }
-                f
-            }
+        // The fast dynamic equations inline into the integration loop; the rest stays out of it.
+        if self.arithmetic == Arithmetic::Fast && self.low_speed == LowSpeed::CommonRoad && x[3].abs() >= 0.1
+        {
+            self.dynamic_fast(x, u)
+        } else {
+            self.derivative_general(x, u)
         }
     }
 

@@ -39,7 +39,9 @@
 //! acceleration. A model input none of these describe makes open-loop and driver runs an error
 //! (give the raw inputs instead).
 
-use crate::integrate::{Dopri5, Dopri5Settings, IntegrateError, fixed_step_count, hermite, locate_event};
+use crate::integrate::{
+    Dopri5, Dopri5Settings, IntegrateError, RightHandSide, fixed_step_count, hermite, locate_event,
+};
 use crate::models::{StandardOutputs, StateVector, VehicleModel};
 use crate::sim::course::{Course, Footprint};
 use crate::sim::driver::PurePursuit;
@@ -345,7 +347,21 @@ struct Inputs<'a> {
 }
 
 impl Inputs<'_> {
+    /// The model's input at (t, x); constant raw inputs inline into every stage.
+    #[inline(always)]
     fn at<M: VehicleModel>(&self, model: &M, t: f64, x: &M::State) -> M::Input {
+        if let Control::Raw(v) = self.control {
+            let mut u = M::Input::zeros();
+            for (ui, vi) in u.as_mut().iter_mut().zip(v) {
+                *ui = *vi;
+            }
+            return u;
+        }
+        self.signals_at(model, t, x)
+    }
+
+    /// Inputs from signals or the driver.
+    fn signals_at<M: VehicleModel>(&self, model: &M, t: f64, x: &M::State) -> M::Input {
         let mut u = M::Input::zeros();
         let (steer_ref, steer_rate_ref, accel) = match self.control {
             Control::Raw(v) => {
@@ -385,6 +401,24 @@ impl Inputs<'_> {
             }
         }
         u
+    }
+}
+
+/// The model under its inputs as the integrators' right-hand side, inlined into every stage.
+struct ModelRhs<'a, M: VehicleModel> {
+    model: &'a M,
+    inputs: &'a Inputs<'a>,
+    /// Constant raw inputs, unpacked once.
+    held: Option<M::Input>,
+}
+
+impl<M: VehicleModel> RightHandSide<M::State> for ModelRhs<'_, M> {
+    #[inline(always)]
+    fn eval(&mut self, t: f64, x: &M::State) -> M::State {
+        match &self.held {
+            Some(u) => self.model.derivative(x, u),
+            None => self.model.derivative(x, &self.inputs.signals_at(self.model, t, x)),
+        }
     }
 }
 
@@ -561,7 +595,8 @@ pub fn simulate<M: WheelLoads>(
         _ => None,
     };
     let inputs = Inputs { control: &spec.control, roles, hint: std::cell::Cell::new(0) };
-    let mut f = |t: f64, x: &M::State| model.derivative(x, &inputs.at(model, t, x));
+    let held = matches!(spec.control, Control::Raw(_)).then(|| inputs.at(model, 0.0, &x0));
+    let mut f = ModelRhs { model, inputs: &inputs, held };
     let (columns, units) = columns(model);
     let hitch = columns.last().is_some_and(|c| c == "hitch_angle_out");
     let mut rows = Vec::new();
@@ -602,11 +637,14 @@ pub fn simulate<M: WheelLoads>(
                 let n = fixed_step_count(t_end, s.step);
                 let mut t = 0.0;
                 let mut x = x0;
-                let mut dx = f(t, &x);
+                let mut dx = f.eval(t, &x);
                 let mut lift_time = None;
+                let mut record_countdown = s.record_every;
+                let any_events = spec.stop.speed_zero || lift || has_cones;
                 for i in 0..n {
                     let t1 = if i + 1 == n { t_end } else { (i + 1) as f64 * s.step };
-                    let h = t1 - t;
+                    // Every step is exactly the step size but the last, which lands on t_end.
+                    let h = if i + 1 == n { t1 - t } else { s.step };
                     // dx = f(t, x) is known from the previous step (FSAL): four evaluations per RK4 step.
                     let x1 = if s.method == Method::Rk4 {
                         crate::integrate::rk4_step_from(&mut f, t, &x, &dx, h)
@@ -619,48 +657,53 @@ pub fn simulate<M: WheelLoads>(
                     if lift_time.is_none() && min_load(&x1) <= 0.0 {
                         lift_time = Some(t1);
                     }
-                    let dx1 = f(t1, &x1);
+                    let dx1 = f.eval(t1, &x1);
                     steps += 1;
-                    let interp = |tt: f64| hermite(t, &x, &dx, t1, &x1, &dx1, tt);
-                    if spec.stop.speed_zero {
-                        let (g0, g1) = (speed(&x), speed(&x1));
-                        if g0 > 0.0 && g1 <= 0.0 {
-                            let te = locate_event(interp, |_, y| speed(y), (t, g0), (t1, g1), 1e-9);
-                            let xe = interp(te);
-                            record(te, &xe, &mut rows);
-                            stop_reason = "speed_zero";
-                            break;
-                        }
-                    }
-                    if lift {
-                        let (g0, g1) = (min_load(&x), min_load(&x1));
-                        if g0 > 0.0 && g1 <= 0.0 {
-                            let te = locate_event(interp, |_, y| min_load(y), (t, g0), (t1, g1), 1e-9);
-                            record(te, &interp(te), &mut rows);
-                            stop_reason = "wheel_lift";
-                            break;
-                        }
-                    }
-                    let mut hit_at = None;
-                    if has_cones {
-                        let sub = ((h / cone_dt).ceil() as usize).max(1);
-                        for k in 1..=sub {
-                            let tt = t + h * k as f64 / sub as f64;
-                            if check_cones(&interp(tt), &mut course) && hit_at.is_none() {
-                                hit_at = Some(tt);
+                    // Events and cones only when asked for: the plain run keeps its states in registers.
+                    if any_events {
+                        let interp = |tt: f64| hermite(t, &x, &dx, t1, &x1, &dx1, tt);
+                        if spec.stop.speed_zero {
+                            let (g0, g1) = (speed(&x), speed(&x1));
+                            if g0 > 0.0 && g1 <= 0.0 {
+                                let te = locate_event(interp, |_, y| speed(y), (t, g0), (t1, g1), 1e-9);
+                                let xe = interp(te);
+                                record(te, &xe, &mut rows);
+                                stop_reason = "speed_zero";
+                                break;
                             }
                         }
-                    }
-                    if let (true, Some(th)) = (spec.stop.cone_hit, hit_at) {
-                        record(th, &interp(th), &mut rows);
-                        stop_reason = "cone_hit";
-                        break;
+                        if lift {
+                            let (g0, g1) = (min_load(&x), min_load(&x1));
+                            if g0 > 0.0 && g1 <= 0.0 {
+                                let te = locate_event(interp, |_, y| min_load(y), (t, g0), (t1, g1), 1e-9);
+                                record(te, &interp(te), &mut rows);
+                                stop_reason = "wheel_lift";
+                                break;
+                            }
+                        }
+                        let mut hit_at = None;
+                        if has_cones {
+                            let sub = ((h / cone_dt).ceil() as usize).max(1);
+                            for k in 1..=sub {
+                                let tt = t + h * k as f64 / sub as f64;
+                                if check_cones(&interp(tt), &mut course) && hit_at.is_none() {
+                                    hit_at = Some(tt);
+                                }
+                            }
+                        }
+                        if let (true, Some(th)) = (spec.stop.cone_hit, hit_at) {
+                            record(th, &interp(th), &mut rows);
+                            stop_reason = "cone_hit";
+                            break;
+                        }
                     }
                     t = t1;
                     x = x1;
                     dx = dx1;
-                    if (i + 1) % s.record_every == 0 || i + 1 == n {
+                    record_countdown -= 1;
+                    if record_countdown == 0 || i + 1 == n {
                         record(t, &x, &mut rows);
+                        record_countdown = s.record_every;
                     }
                 }
             }

@@ -15,6 +15,7 @@
 //! returns zero force there instead. Negative loads (a lifted wheel in `mb`) are passed through
 //! as CommonRoad does; a caller that wants physical forces must clip the load first.
 
+use crate::math::{Elementary, ElementaryExt, Platform};
 use crate::vehicle::Pac2002Coefficients;
 
 fn sign(x: f64) -> f64 {
@@ -33,6 +34,12 @@ fn sign(x: f64) -> f64 {
 /// F_x0 = D_x sin(C_x atan(B_x κ − E_x (B_x κ − atan(B_x κ))) + S_vx).
 /// Its peak magnitude is D_x; its slope dF_x0/dκ at κ_x = 0 is D_x C_x B_x cos S_vx = K_x cos S_vx.
 pub fn longitudinal(s: f64, gamma: f64, fz: f64, p: &Pac2002Coefficients) -> f64 {
+    longitudinal_in::<Platform>(s, gamma, fz, p)
+}
+
+/// [`longitudinal`] with the elementary functions `E`.
+#[inline]
+pub(crate) fn longitudinal_in<E: Elementary>(s: f64, gamma: f64, fz: f64, p: &Pac2002Coefficients) -> f64 {
     if fz == 0.0 {
         return 0.0;
     }
@@ -46,7 +53,9 @@ pub fn longitudinal(s: f64, gamma: f64, fz: f64, p: &Pac2002Coefficients) -> f64
     let e_x = p.p_ex1;
     let k_x = fz * p.p_kx1;
     let b_x = k_x / (c_x * d_x);
-    d_x * (c_x * (b_x * kappa_x - e_x * (b_x * kappa_x - (b_x * kappa_x).atan())).atan() + s_vx).sin()
+    d_x * (c_x * (b_x * kappa_x - e_x * (b_x * kappa_x - (b_x * kappa_x).atan_in::<E>())).atan_in::<E>()
+        + s_vx)
+        .sin_in::<E>()
 }
 
 /// Pure lateral force F_y0 [N] and the lateral friction coefficient μ_y [-] at slip angle
@@ -55,6 +64,17 @@ pub fn longitudinal(s: f64, gamma: f64, fz: f64, p: &Pac2002Coefficients) -> f64
 /// μ_y = p_dy1 (1 − p_dy3 γ²), D_y = μ_y F_z, B_y = p_ky1 F_z / (C_y D_y),
 /// F_y0 = D_y sin(C_y atan(B_y α_y − E_y (B_y α_y − atan(B_y α_y)))) + S_vy.
 pub fn lateral(alpha: f64, gamma: f64, fz: f64, p: &Pac2002Coefficients) -> (f64, f64) {
+    lateral_in::<Platform>(alpha, gamma, fz, p)
+}
+
+/// [`lateral`] with the elementary functions `E`.
+#[inline]
+pub(crate) fn lateral_in<E: Elementary>(
+    alpha: f64,
+    gamma: f64,
+    fz: f64,
+    p: &Pac2002Coefficients,
+) -> (f64, f64) {
     let s_hy = sign(gamma) * (p.p_hy1 + p.p_hy3 * gamma.abs());
     let s_vy = sign(gamma) * fz * (p.p_vy1 + p.p_vy3 * gamma.abs());
     let alpha_y = alpha + s_hy;
@@ -67,8 +87,10 @@ pub fn lateral(alpha: f64, gamma: f64, fz: f64, p: &Pac2002Coefficients) -> (f64
     let e_y = p.p_ey1;
     let k_y = fz * p.p_ky1;
     let b_y = k_y / (c_y * d_y);
-    let fy =
-        d_y * (c_y * (b_y * alpha_y - e_y * (b_y * alpha_y - (b_y * alpha_y).atan())).atan()).sin() + s_vy;
+    let fy = d_y
+        * (c_y * (b_y * alpha_y - e_y * (b_y * alpha_y - (b_y * alpha_y).atan_in::<E>())).atan_in::<E>())
+            .sin_in::<E>()
+        + s_vy;
     (fy, mu_y)
 }
 
@@ -78,13 +100,25 @@ pub fn lateral(alpha: f64, gamma: f64, fz: f64, p: &Pac2002Coefficients) -> (f64
 /// α_s = α + S_hxα, B_xα = r_bx1 cos(atan(r_bx2 s)), C_xα = r_cx1, E_xα = r_ex1, S_hxα = r_hx1.
 /// (CommonRoad passes its slip s where the standard has κ; B_xα is even in it.)
 pub fn longitudinal_combined(s: f64, alpha: f64, f0x: f64, p: &Pac2002Coefficients) -> f64 {
+    longitudinal_combined_in::<Platform>(s, alpha, f0x, p)
+}
+
+/// [`longitudinal_combined`] with the elementary functions `E`.
+#[inline]
+pub(crate) fn longitudinal_combined_in<E: Elementary>(
+    s: f64,
+    alpha: f64,
+    f0x: f64,
+    p: &Pac2002Coefficients,
+) -> f64 {
     let s_hxa = p.r_hx1;
     let alpha_s = alpha + s_hxa;
-    let b = p.r_bx1 * (p.r_bx2 * s).atan().cos();
+    let b = p.r_bx1 * (p.r_bx2 * s).cos_atan_in::<E>();
     let c = p.r_cx1;
     let e = p.r_ex1;
-    let d = f0x / (c * (b * s_hxa - e * (b * s_hxa - (b * s_hxa).atan())).atan()).cos();
-    d * (c * (b * alpha_s - e * (b * alpha_s - (b * alpha_s).atan())).atan()).cos()
+    let d =
+        f0x / (c * (b * s_hxa - e * (b * s_hxa - (b * s_hxa).atan_in::<E>())).atan_in::<E>()).cos_in::<E>();
+    d * (c * (b * alpha_s - e * (b * alpha_s - (b * alpha_s).atan_in::<E>())).atan_in::<E>()).cos_in::<E>()
 }
 
 /// Combined-slip lateral force F_y [N] from the pure force `f0y`:
@@ -101,15 +135,32 @@ pub fn lateral_combined(
     f0y: f64,
     p: &Pac2002Coefficients,
 ) -> f64 {
+    lateral_combined_in::<Platform>(s, alpha, gamma, mu_y, fz, f0y, p)
+}
+
+/// [`lateral_combined`] with the elementary functions `E`.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub(crate) fn lateral_combined_in<E: Elementary>(
+    s: f64,
+    alpha: f64,
+    gamma: f64,
+    mu_y: f64,
+    fz: f64,
+    f0y: f64,
+    p: &Pac2002Coefficients,
+) -> f64 {
     let s_hyk = p.r_hy1;
     let kappa_s = s + s_hyk;
-    let b = p.r_by1 * (p.r_by2 * (alpha - p.r_by3)).atan().cos();
+    let b = p.r_by1 * (p.r_by2 * (alpha - p.r_by3)).cos_atan_in::<E>();
     let c = p.r_cy1;
     let e = p.r_ey1;
-    let d = f0y / (c * (b * s_hyk - e * (b * s_hyk - (b * s_hyk).atan())).atan()).cos();
-    let d_vyk = mu_y * fz * (p.r_vy1 + p.r_vy3 * gamma) * (p.r_vy4 * alpha).atan().cos();
-    let s_vyk = d_vyk * (p.r_vy5 * (p.r_vy6 * s).atan()).sin();
-    d * (c * (b * kappa_s - e * (b * kappa_s - (b * kappa_s).atan())).atan()).cos() + s_vyk
+    let d =
+        f0y / (c * (b * s_hyk - e * (b * s_hyk - (b * s_hyk).atan_in::<E>())).atan_in::<E>()).cos_in::<E>();
+    let d_vyk = mu_y * fz * (p.r_vy1 + p.r_vy3 * gamma) * (p.r_vy4 * alpha).cos_atan_in::<E>();
+    let s_vyk = d_vyk * (p.r_vy5 * (p.r_vy6 * s).atan_in::<E>()).sin_in::<E>();
+    d * (c * (b * kappa_s - e * (b * kappa_s - (b * kappa_s).atan_in::<E>())).atan_in::<E>()).cos_in::<E>()
+        + s_vyk
 }
 
 #[cfg(test)]
