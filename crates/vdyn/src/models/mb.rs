@@ -47,6 +47,11 @@
 //! state can grow without bound and overflow: the run engine then stops with an error naming
 //! the time and the state ([`crate::sim::SimError`]). CommonRoad's Python does the same or raises
 //! `ZeroDivisionError` (see `vdyn simulate` with `sine-with-dwell.toml` and `model = "mb"`).
+//!
+//! Arithmetic: by default ([`Arithmetic::Fast`]) the PAC2002 combined-slip weights evaluate
+//! cos(atan x) as 1/√(1 + x²), an identity (three `atan` and three `cos` fewer per wheel, about
+//! a sixth of the right-hand side); [`Arithmetic::Parity`] composes the two functions as
+//! CommonRoad does, bit for bit.
 
 use super::constraints::InputLimits;
 use super::ks::{INPUTS, STEER, X, Y, YAW, YAW_RATE, ks_cog, ks_cog_beta_yaw};

@@ -23,6 +23,10 @@
 //! `ks_cog_beta_yaw`). The switch is discontinuous, exactly as in CommonRoad; there is no
 //! division by zero at v = 0, and reversing (v ≤ −0.1 m/s) uses the dynamic equations, as
 //! CommonRoad does. [`LowSpeed::Blend`] is a smooth alternative (vdyn's own, not CommonRoad's).
+//!
+//! Arithmetic: by default ([`Arithmetic::Fast`]) the dynamic equations are evaluated regrouped
+//! around one reciprocal 1/v with [`crate::math::sin_cos`] (`SingleTrack::dynamic_fast`);
+//! [`Arithmetic::Parity`] evaluates the expressions above as CommonRoad writes them, bit for bit.
 
 use super::constraints::InputLimits;
 use super::ks::{INPUTS, SLIP, STEER, X, Y, YAW, YAW_RATE, ks_cog, ks_cog_beta_yaw};
