@@ -422,6 +422,73 @@ impl<M: VehicleModel> RightHandSide<M::State> for ModelRhs<'_, M> {
     }
 }
 
+/// A model under constant inputs: the right-hand side of a run with raw control.
+struct HeldRhs<'a, M: VehicleModel> {
+    model: &'a M,
+    input: M::Input,
+}
+
+impl<M: VehicleModel> RightHandSide<M::State> for HeldRhs<'_, M> {
+    #[inline(always)]
+    fn eval(&mut self, _t: f64, x: &M::State) -> M::State {
+        self.model.derivative(x, &self.input)
+    }
+}
+
+/// Where a plain fixed-step run met a non-finite state: the step (t₀, x₀) → (t₁, x₁) and the
+/// first time a normal load reached zero before it.
+struct Fault<S> {
+    t0: f64,
+    x0: S,
+    t1: f64,
+    x1: S,
+    lift_time: Option<f64>,
+}
+
+/// The fixed-step loop of a run without stop events or cones, kept in a function of its own so
+/// that the state lives in registers (the general loop keeps the previous step for event
+/// location). Steps of exactly `step` but the last, which lands on `t_end`; `record` sees every
+/// `record_every`-th state and the last. Returns the number of steps.
+#[allow(clippy::too_many_arguments)]
+#[inline(never)]
+fn plain_fixed_steps<S: StateVector>(
+    f: &mut impl RightHandSide<S>,
+    x0: S,
+    (step, t_end, n): (f64, f64, usize),
+    rk4: bool,
+    record_every: usize,
+    min_load: impl Fn(&S) -> f64,
+    mut record: impl FnMut(f64, &S),
+) -> Result<usize, Box<Fault<S>>> {
+    let (mut t, mut x) = (0.0, x0);
+    let mut lift_time = None;
+    let mut record_countdown = record_every;
+    for i in 0..n {
+        let last = i + 1 == n;
+        let t1 = if last { t_end } else { (i + 1) as f64 * step };
+        let h = if last { t1 - t } else { step };
+        let x1 = if rk4 {
+            crate::integrate::rk4_step(f, t, &x, h)
+        } else {
+            crate::integrate::euler_step(f, t, &x, h)
+        };
+        if x1.as_ref().iter().any(|v| !v.is_finite()) {
+            return Err(Box::new(Fault { t0: t, x0: x, t1, x1, lift_time }));
+        }
+        if lift_time.is_none() && min_load(&x1) <= 0.0 {
+            lift_time = Some(t1);
+        }
+        t = t1;
+        x = x1;
+        record_countdown -= 1;
+        if record_countdown == 0 || last {
+            record(t, &x);
+            record_countdown = record_every;
+        }
+    }
+    Ok(n)
+}
+
 /// Column names and units for a model (see the module docs).
 pub fn columns<M: WheelLoads>(model: &M) -> (Vec<String>, Vec<&'static str>) {
     let info = model.info();
@@ -633,6 +700,25 @@ pub fn simulate<M: WheelLoads>(
     // The integration loop; a numerical fault leaves the rows recorded so far in `rows`.
     let outcome = (|| -> Result<(), SimError> {
         match s.method {
+            Method::Euler | Method::Rk4 if !(spec.stop.speed_zero || lift || has_cones) => {
+                let n = fixed_step_count(t_end, s.step);
+                let grid = (s.step, t_end, n);
+                let rk4 = s.method == Method::Rk4;
+                let rec = |t: f64, x: &M::State| record(t, x, &mut rows);
+                let done = match held {
+                    Some(input) => {
+                        let mut f = HeldRhs { model, input };
+                        plain_fixed_steps(&mut f, x0, grid, rk4, s.record_every, min_load, rec)
+                    }
+                    None => plain_fixed_steps(&mut f, x0, grid, rk4, s.record_every, min_load, rec),
+                };
+                match done {
+                    Ok(n) => steps = n,
+                    Err(e) => return Err(non_finite(model, e.t1, &e.x1, e.t0, &e.x0, e.lift_time)),
+                }
+            }
+            // With stop events or cones: each step keeps its start and both end slopes for the
+            // Hermite interpolant that locates events and sweeps the footprint between steps.
             Method::Euler | Method::Rk4 => {
                 let n = fixed_step_count(t_end, s.step);
                 let mut t = 0.0;
@@ -640,7 +726,6 @@ pub fn simulate<M: WheelLoads>(
                 let mut dx = f.eval(t, &x);
                 let mut lift_time = None;
                 let mut record_countdown = s.record_every;
-                let any_events = spec.stop.speed_zero || lift || has_cones;
                 for i in 0..n {
                     let t1 = if i + 1 == n { t_end } else { (i + 1) as f64 * s.step };
                     // Every step is exactly the step size but the last, which lands on t_end.
@@ -659,43 +744,40 @@ pub fn simulate<M: WheelLoads>(
                     }
                     let dx1 = f.eval(t1, &x1);
                     steps += 1;
-                    // Events and cones only when asked for: the plain run keeps its states in registers.
-                    if any_events {
-                        let interp = |tt: f64| hermite(t, &x, &dx, t1, &x1, &dx1, tt);
-                        if spec.stop.speed_zero {
-                            let (g0, g1) = (speed(&x), speed(&x1));
-                            if g0 > 0.0 && g1 <= 0.0 {
-                                let te = locate_event(interp, |_, y| speed(y), (t, g0), (t1, g1), 1e-9);
-                                let xe = interp(te);
-                                record(te, &xe, &mut rows);
-                                stop_reason = "speed_zero";
-                                break;
-                            }
-                        }
-                        if lift {
-                            let (g0, g1) = (min_load(&x), min_load(&x1));
-                            if g0 > 0.0 && g1 <= 0.0 {
-                                let te = locate_event(interp, |_, y| min_load(y), (t, g0), (t1, g1), 1e-9);
-                                record(te, &interp(te), &mut rows);
-                                stop_reason = "wheel_lift";
-                                break;
-                            }
-                        }
-                        let mut hit_at = None;
-                        if has_cones {
-                            let sub = ((h / cone_dt).ceil() as usize).max(1);
-                            for k in 1..=sub {
-                                let tt = t + h * k as f64 / sub as f64;
-                                if check_cones(&interp(tt), &mut course) && hit_at.is_none() {
-                                    hit_at = Some(tt);
-                                }
-                            }
-                        }
-                        if let (true, Some(th)) = (spec.stop.cone_hit, hit_at) {
-                            record(th, &interp(th), &mut rows);
-                            stop_reason = "cone_hit";
+                    let interp = |tt: f64| hermite(t, &x, &dx, t1, &x1, &dx1, tt);
+                    if spec.stop.speed_zero {
+                        let (g0, g1) = (speed(&x), speed(&x1));
+                        if g0 > 0.0 && g1 <= 0.0 {
+                            let te = locate_event(interp, |_, y| speed(y), (t, g0), (t1, g1), 1e-9);
+                            let xe = interp(te);
+                            record(te, &xe, &mut rows);
+                            stop_reason = "speed_zero";
                             break;
                         }
+                    }
+                    if lift {
+                        let (g0, g1) = (min_load(&x), min_load(&x1));
+                        if g0 > 0.0 && g1 <= 0.0 {
+                            let te = locate_event(interp, |_, y| min_load(y), (t, g0), (t1, g1), 1e-9);
+                            record(te, &interp(te), &mut rows);
+                            stop_reason = "wheel_lift";
+                            break;
+                        }
+                    }
+                    let mut hit_at = None;
+                    if has_cones {
+                        let sub = ((h / cone_dt).ceil() as usize).max(1);
+                        for k in 1..=sub {
+                            let tt = t + h * k as f64 / sub as f64;
+                            if check_cones(&interp(tt), &mut course) && hit_at.is_none() {
+                                hit_at = Some(tt);
+                            }
+                        }
+                    }
+                    if let (true, Some(th)) = (spec.stop.cone_hit, hit_at) {
+                        record(th, &interp(th), &mut rows);
+                        stop_reason = "cone_hit";
+                        break;
                     }
                     t = t1;
                     x = x1;

@@ -89,6 +89,27 @@ fn constant_steer_traces_the_exact_circle_with_every_integrator() {
 }
 
 #[test]
+fn the_plain_loop_and_the_event_loop_step_identically() {
+    // A run without stop events takes the plain fixed-step loop; asking for an event that never
+    // fires (speed zero while accelerating) takes the general one. Same steps, same rows, bit for
+    // bit, with raw and with open-loop control.
+    let steer = Signal::Step { start: 0.1, amplitude: 0.05, rise_time: 0.2 };
+    for control in [Control::Raw(vec![0.01, 0.5]), Control::OpenLoop { steer: Some(steer), accel: None }] {
+        for method in [Method::Rk4, Method::Euler] {
+            let plain = spec(control.clone(), 2.345, method);
+            let mut watched = plain.clone();
+            watched.stop.speed_zero = true;
+            let x0 = [0.0, 0.0, 0.0, 5.0, 0.0];
+            let (a, b) = (simulate(&M, x0, &plain, 9.81).unwrap(), simulate(&M, x0, &watched, 9.81).unwrap());
+            assert_eq!(a.summary.stop_reason, "duration");
+            assert_eq!(b.summary.stop_reason, "duration");
+            assert_eq!(a.rows, b.rows, "{method:?} {control:?}");
+            assert_eq!(a.rows.last().unwrap()[0], 2.345);
+        }
+    }
+}
+
+#[test]
 fn recording_grid_starts_at_zero_and_ends_at_the_duration() {
     for method in [Method::Rk4, Method::Dopri5] {
         let run =
@@ -259,9 +280,11 @@ fn a_blow_up_stops_with_the_state_name_near_the_closed_form_time() {
     // y₀ = 2: blow-up at t* = 0.5 s. RK4 tracks the exact solution until shortly before t*; the
     // run must end with NonFinite naming `wild`, keep the finite rows before it, and write no
     // NaN rows.
-    for method in [Method::Rk4, Method::Euler] {
-        let diverged =
-            simulate(&Riccati, [1.0, 2.0], &spec(Control::Raw(vec![0.0]), 2.0, method), 9.81).unwrap_err();
+    // Both fixed-step loops: without stop events (the plain loop) and with one that never fires.
+    for (method, watch_speed) in [(Method::Rk4, false), (Method::Euler, false), (Method::Rk4, true)] {
+        let mut s = spec(Control::Raw(vec![0.0]), 2.0, method);
+        s.stop.speed_zero = watch_speed;
+        let diverged = simulate(&Riccati, [1.0, 2.0], &s, 9.81).unwrap_err();
         let SimError::Diverged(d) = &diverged else {
             panic!("{method:?}: expected Diverged, got {diverged:?}")
         };
