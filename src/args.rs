@@ -65,6 +65,18 @@ impl Edge {
 }
 
 /// Reads a vehicle from a preset name or a TOML file path.
+/// The arithmetic named by option `option` (`fast` or `parity`).
+pub fn arithmetic(option: &str, name: &str) -> Result<vdyn::models::Arithmetic> {
+    use vdyn::models::Arithmetic;
+    Arithmetic::parse(name).ok_or_else(|| {
+        anyhow!(
+            "{option}: `{name}` is not one of {}{}",
+            Arithmetic::NAMES,
+            vdyn::suggest::hint_among(name, Arithmetic::NAMES)
+        )
+    })
+}
+
 pub fn load_vehicle(spec: &str, edge: &Edge) -> Result<Vehicle> {
     if find_preset(spec).is_some() {
         return Ok(Vehicle::preset(spec)?);

@@ -343,3 +343,58 @@ fn derivative_errors_are_one_line_and_name_the_problem() {
         &["nope", "bmw-320i"],
     );
 }
+
+#[test]
+fn derivative_arithmetic_parity_is_the_librarys_commonroad_rounding() {
+    // The library's parity arithmetic is bit-identical to CommonRoad (crates/vdyn/tests/
+    // commonroad_parity.rs); the CLI must print exactly its values with --arithmetic parity, and
+    // the fast default must differ from them in rounding only.
+    use vdyn::models::{Arithmetic, VehicleModel, st::SingleTrack};
+    let x = [1.0, 2.0, 0.05, 15.0, 0.3, 0.12, 0.015];
+    let u = [0.05, 0.5];
+    let run = |arithmetic: &str| {
+        floats(
+            &json(&[
+                "derivative",
+                "--model",
+                "st",
+                "--vehicle",
+                "bmw-320i",
+                "--state",
+                "1,2,0.05,15,0.3,0.12,0.015",
+                "--input",
+                "0.05,0.5",
+                "--arithmetic",
+                arithmetic,
+                "--json",
+            ]),
+            "derivative",
+        )
+    };
+    let vehicle = vdyn::Vehicle::preset("bmw-320i").unwrap();
+    let model = SingleTrack::new(&vehicle).unwrap();
+    let parity = model.with_arithmetic(Arithmetic::Parity).derivative(&x, &u);
+    assert_eq!(run("parity"), parity);
+    let fast = run("fast");
+    assert_eq!(fast, model.derivative(&x, &u));
+    assert_ne!(fast, parity);
+    for (f, p) in fast.iter().zip(parity) {
+        assert!((f - p).abs() <= 1e-12 * p.abs().max(1.0), "{f} vs {p}");
+    }
+    fails_with(
+        &[
+            "derivative",
+            "--model",
+            "st",
+            "--vehicle",
+            "bmw-320i",
+            "--state",
+            "0,0,0,15,0,0,0",
+            "--input",
+            "0,0",
+            "--arithmetic",
+            "exact",
+        ],
+        &["--arithmetic", "`exact`", "fast, parity"],
+    );
+}

@@ -6,7 +6,7 @@ use anyhow::{Result, bail};
 use clap::Args;
 use serde::Serialize;
 use vdyn::models::constraints::InputLimits;
-use vdyn::models::{ModelInfo, ModelKind, Signal, derivative_dyn, init_dyn};
+use vdyn::models::{ModelInfo, ModelKind, Signal, VehicleModel, derivative_dyn, init_dyn};
 use vdyn::units::Dimension;
 use vdyn::{Vehicle, with_model};
 
@@ -43,6 +43,9 @@ pub struct DerivativeArgs {
     /// The input, comma-separated in the model's order (CommonRoad models: steer_rate,accel).
     #[arg(long, allow_hyphen_values = true)]
     input: String,
+    /// Arithmetic of st and mb: fast (default) or parity (CommonRoad's rounding, bit for bit).
+    #[arg(long, default_value = "fast")]
+    arithmetic: String,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -212,7 +215,11 @@ pub fn run(a: &DerivativeArgs, edge: &Edge) -> Result<()> {
         }
         (None, None) => bail!("give --state or --init"),
     };
-    let f = with_model!(kind, &vehicle, |model| derivative_dyn(&model, &x, &u))??;
+    let arithmetic = crate::args::arithmetic("--arithmetic", &a.arithmetic)?;
+    let f = with_model!(kind, &vehicle, |mut model| {
+        model.set_arithmetic(arithmetic);
+        derivative_dyn(&model, &x, &u)
+    })??;
     if let Some(bad) = f.iter().position(|v| !v.is_finite()) {
         bail!(
             "the derivative of `{}` is not finite at this state ({} = {})",

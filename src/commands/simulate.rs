@@ -78,6 +78,9 @@ pub struct RunFlags {
     /// Integrator: rk4 (default), dopri5 or euler.
     #[arg(long)]
     pub integrator: Option<String>,
+    /// Arithmetic of st and mb: fast (default) or parity (CommonRoad's rounding, bit for bit).
+    #[arg(long)]
+    pub arithmetic: Option<String>,
     /// Record one row every N steps (default 1: every step).
     #[arg(long)]
     pub record_every: Option<usize>,
@@ -167,11 +170,8 @@ fn flag_form(a: &RunFlags, edge: &Edge) -> Result<(vdyn::Vehicle, Prepared)> {
         a.duration.as_deref().ok_or_else(|| anyhow!("--duration is required with --model"))?,
         Dimension::Time,
     )?;
-    let d = Solver::default();
-    let solver =
-        Solver { method: d.method, step: d.step, record_every: d.record_every, rtol: d.rtol, atol: d.atol };
     let spec = RunSpec {
-        solver,
+        solver: Solver::default(),
         duration,
         stop: StopEvents::default(),
         control: Control::Raw(inputs),
@@ -230,6 +230,9 @@ pub fn prepare_run(scenario: Option<&Path>, a: &RunFlags, edge: &Edge) -> Result
     if let Some(m) = &a.integrator {
         p.spec.solver.method = Method::parse(m)
             .ok_or_else(|| anyhow!("--integrator: `{m}` is not one of rk4, dopri5, euler"))?;
+    }
+    if let Some(name) = &a.arithmetic {
+        p.spec.solver.arithmetic = crate::args::arithmetic("--arithmetic", name)?;
     }
     if let Some(n) = a.record_every {
         if n == 0 {

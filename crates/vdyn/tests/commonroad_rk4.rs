@@ -59,7 +59,7 @@ const REFERENCE: &[Run] = &[
 
 fn spec(u: [f64; 2], method: Method, step: f64, duration: f64, tol: f64) -> RunSpec {
     RunSpec {
-        solver: Solver { method, step, record_every: 1000, rtol: tol, atol: tol * 1e-2 },
+        solver: Solver { method, step, record_every: 1000, rtol: tol, atol: tol * 1e-2, ..Solver::default() },
         duration,
         stop: StopEvents::default(),
         control: Control::Raw(u.to_vec()),

@@ -39,7 +39,14 @@ fn reference<M: VehicleModel<State = [f64; N]>, const N: usize>(
 
 fn ours<M: WheelLoads>(m: &M, x0: M::State, u: &[f64], t: f64, method: Method) -> Vec<f64> {
     let spec = RunSpec {
-        solver: Solver { method, step: 0.001, record_every: 100, rtol: 1e-9, atol: 1e-11 },
+        solver: Solver {
+            method,
+            step: 0.001,
+            record_every: 100,
+            rtol: 1e-9,
+            atol: 1e-11,
+            ..Solver::default()
+        },
         duration: t,
         stop: StopEvents::default(),
         control: Control::Raw(u.to_vec()),

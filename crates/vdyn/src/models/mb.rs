@@ -506,6 +506,10 @@ impl VehicleModel for MultiBody {
         x[23..27].fill(vx / p.r_w);
         Some(x)
     }
+
+    fn set_arithmetic(&mut self, arithmetic: Arithmetic) {
+        self.arithmetic = arithmetic;
+    }
 }
 
 #[cfg(test)]

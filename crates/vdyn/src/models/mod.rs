@@ -90,18 +90,43 @@ pub mod std_drift;
 
 /// How a model evaluates its right-hand side.
 ///
-/// Both evaluate the same equations; they differ in rounding only (measured in
-/// `tests/commonroad_parity.rs`: within 10⁻¹³ relative of each other and of CommonRoad).
+/// Both evaluate the same equations; they differ in rounding only (checked in
+/// `tests/commonroad_parity.rs`: within 10⁻¹² relative of each other and of CommonRoad). Only
+/// `st` and `mb` have the fast arithmetic; the other models always evaluate the parity one.
+/// Chosen by name (`fast`, `parity`) with `vdyn simulate --arithmetic` or a scenario's
+/// `integrator.arithmetic`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Arithmetic {
     /// For speed (the default): parameter groups formed once, one reciprocal where the published
-    /// expressions divide repeatedly, and vdyn's own [`crate::math`] kernels for `sin`, `cos` and
-    /// `atan`.
+    /// expressions divide repeatedly, vdyn's own [`crate::math::sin_cos`], and identities such as
+    /// cos(atan x) = 1/√(1 + x²) in place of composed library calls.
     #[default]
     Fast,
     /// CommonRoad 3.0.2's expressions in CommonRoad's order of operations, with the platform's
     /// `libm`: bit-identical to the Python package on the same platform.
     Parity,
+}
+
+impl Arithmetic {
+    /// The names, for help texts and errors.
+    pub const NAMES: &'static str = "fast, parity";
+
+    /// The arithmetic named `fast` or `parity`.
+    pub fn parse(name: &str) -> Option<Self> {
+        match name {
+            "fast" => Some(Self::Fast),
+            "parity" => Some(Self::Parity),
+            _ => None,
+        }
+    }
+
+    /// The name: `fast` or `parity`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Fast => "fast",
+            Self::Parity => "parity",
+        }
+    }
 }
 
 /// A fixed-size state or input vector (`[f64; N]`).
@@ -211,6 +236,12 @@ pub trait VehicleModel: Send + Sync {
     fn init(&self, core: &[f64; 7]) -> Option<Self::State> {
         let _ = core;
         None
+    }
+
+    /// Chooses how the model evaluates its right-hand side (see [`Arithmetic`]). The default
+    /// ignores it: models other than `st` and `mb` have the parity arithmetic only.
+    fn set_arithmetic(&mut self, arithmetic: Arithmetic) {
+        let _ = arithmetic;
     }
 }
 

@@ -237,6 +237,10 @@ impl VehicleModel for SingleTrack {
     fn init(&self, core: &[f64; 7]) -> Option<[f64; 7]> {
         Some(*core)
     }
+
+    fn set_arithmetic(&mut self, arithmetic: Arithmetic) {
+        self.arithmetic = arithmetic;
+    }
 }
 
 /// Standard outputs of a CG-referenced planar state `[x, y, δ, v, ψ, ψ̇, β, …]` and its

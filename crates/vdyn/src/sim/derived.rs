@@ -106,7 +106,7 @@ pub fn circle_sweep<M: WheelLoads>(
     let mut points = Vec::with_capacity(speeds.len());
     for &v in speeds {
         let spec = RunSpec {
-            solver: Solver { method: Method::Rk4, step: 0.005, record_every: 20, rtol: 1e-6, atol: 1e-8 },
+            solver: Solver { method: Method::Rk4, step: 0.005, record_every: 20, ..Solver::default() },
             duration: settle,
             stop: StopEvents::default(),
             control: Control::Driver {

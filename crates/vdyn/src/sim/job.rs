@@ -58,7 +58,7 @@ pub fn run_model<M: WheelLoads>(
     Ok(simulate(model, x0, spec, gravity)?)
 }
 
-/// Runs a model named by `kind` on `vehicle`.
+/// Runs a model named by `kind` on `vehicle`, in the arithmetic `spec.solver` names.
 pub fn run_kind(
     kind: ModelKind,
     vehicle: &Vehicle,
@@ -66,7 +66,10 @@ pub fn run_kind(
     spec: &RunSpec,
     gravity: f64,
 ) -> Result<Recorded, JobError> {
-    crate::with_model!(kind, vehicle, |model| run_model(&model, initial, spec, gravity))?
+    crate::with_model!(kind, vehicle, |mut model| {
+        model.set_arithmetic(spec.solver.arithmetic);
+        run_model(&model, initial, spec, gravity)
+    })?
 }
 
 /// A scenario ready to run: model kind, initial condition and run description.
@@ -114,4 +117,40 @@ pub fn run_scenario(
 ) -> Result<Recorded, JobError> {
     let p = prepare(scenario, vehicle, origin)?;
     run_kind(p.kind, vehicle, &p.initial, &p.spec, gravity)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::models::Arithmetic;
+    use crate::models::mb::MultiBody;
+    use crate::sim::run::{Solver, StopEvents};
+
+    #[test]
+    fn run_kind_builds_the_model_in_the_arithmetic_the_solver_names() {
+        // The same run of mb by kind and by a model built by hand in each arithmetic: by kind it
+        // must be the hand-built model's run bit for bit, and the two arithmetics must differ in
+        // rounding (else this test could not tell them apart).
+        let vehicle = Vehicle::preset("bmw-320i").unwrap();
+        let core = [0.0, 0.0, 0.02, 15.0, 0.0, 0.0, 0.0];
+        let final_row = |arithmetic: Arithmetic| {
+            let spec = RunSpec {
+                solver: Solver { step: 0.001, record_every: 1000, arithmetic, ..Solver::default() },
+                duration: 1.0,
+                stop: StopEvents::default(),
+                control: Control::Raw(vec![0.05, 0.5]),
+                footprint: None,
+            };
+            let by_kind = run_kind(ModelKind::Mb, &vehicle, &Initial::Init(core), &spec, 9.81).unwrap();
+            let model = MultiBody::new(&vehicle).unwrap().with_arithmetic(arithmetic);
+            let by_hand = run_model(&model, &Initial::Init(core), &spec, 9.81).unwrap();
+            assert_eq!(by_kind.rows, by_hand.rows, "{arithmetic:?}");
+            by_kind.rows.last().unwrap().clone()
+        };
+        let (fast, parity) = (final_row(Arithmetic::Fast), final_row(Arithmetic::Parity));
+        assert_ne!(fast, parity);
+        for (a, b) in fast.iter().zip(&parity) {
+            assert!((a - b).abs() <= 1e-9 * b.abs().max(1.0), "{a} vs {b}");
+        }
+    }
 }

@@ -42,7 +42,7 @@
 use crate::integrate::{
     Dopri5, Dopri5Settings, IntegrateError, RightHandSide, fixed_step_count, hermite, locate_event,
 };
-use crate::models::{StandardOutputs, StateVector, VehicleModel};
+use crate::models::{Arithmetic, StandardOutputs, StateVector, VehicleModel};
 use crate::sim::course::{Course, Footprint};
 use crate::sim::driver::PurePursuit;
 use crate::sim::loads::WheelLoads;
@@ -180,11 +180,22 @@ pub struct Solver {
     pub rtol: f64,
     /// Absolute tolerance (DOPRI5).
     pub atol: f64,
+    /// How `st` and `mb` evaluate their right-hand sides (default fast; parity is CommonRoad's
+    /// rounding, bit for bit). Applied where the model is built from its kind
+    /// ([`crate::sim::job::run_kind`]); [`simulate`] runs the model it is given as it is.
+    pub arithmetic: Arithmetic,
 }
 
 impl Default for Solver {
     fn default() -> Self {
-        Self { method: Method::Rk4, step: 0.001, record_every: 1, rtol: 1e-6, atol: 1e-8 }
+        Self {
+            method: Method::Rk4,
+            step: 0.001,
+            record_every: 1,
+            rtol: 1e-6,
+            atol: 1e-8,
+            arithmetic: Arithmetic::Fast,
+        }
     }
 }
 

@@ -61,7 +61,14 @@ const M: Kinematic = Kinematic { l: 2.5, b: 1.3 };
 
 fn spec(control: Control, duration: f64, method: Method) -> RunSpec {
     RunSpec {
-        solver: Solver { method, step: 0.001, record_every: 10, rtol: 1e-9, atol: 1e-11 },
+        solver: Solver {
+            method,
+            step: 0.001,
+            record_every: 10,
+            rtol: 1e-9,
+            atol: 1e-11,
+            ..Solver::default()
+        },
         duration,
         stop: StopEvents::default(),
         control,

@@ -15,6 +15,7 @@
 //! step = "1 ms"                   # fixed step (dopri5: output step)
 //! rtol = 1e-6                     # dopri5 only
 //! atol = 1e-8
+//! arithmetic = "fast"             # fast | parity (st, mb: CommonRoad's rounding, bit for bit)
 //!
 //! [record]
 //! every = 10                      # one row every 10 steps
@@ -51,6 +52,7 @@
 //! ```
 
 use crate::Vehicle;
+use crate::models::Arithmetic;
 use crate::sim::course::{Course, Footprint, Iso3888, Path};
 use crate::sim::driver::PurePursuit;
 use crate::sim::maneuver::{Signal, SteerSource};
@@ -117,6 +119,8 @@ pub struct IntegratorSpec {
     pub rtol: Option<f64>,
     /// Absolute tolerance (dopri5).
     pub atol: Option<f64>,
+    /// `fast` (default) or `parity` (CommonRoad's rounding; `st` and `mb`).
+    pub arithmetic: Option<String>,
 }
 
 /// The record table.
@@ -362,6 +366,19 @@ impl Scenario {
         if step <= 0.0 {
             return Err(inv("integrator.step", format!("{step} s must be positive")));
         }
+        let arithmetic = match self.integrator.arithmetic.as_deref() {
+            None => Arithmetic::Fast,
+            Some(a) => Arithmetic::parse(a).ok_or_else(|| {
+                inv(
+                    "integrator.arithmetic",
+                    format!(
+                        "`{a}` is not one of {}{}",
+                        Arithmetic::NAMES,
+                        crate::suggest::hint_among(a, Arithmetic::NAMES)
+                    ),
+                )
+            })?,
+        };
         let d = Solver::default();
         let solver = Solver {
             method,
@@ -369,6 +386,7 @@ impl Scenario {
             record_every: self.record.every.unwrap_or(1),
             rtol: self.integrator.rtol.unwrap_or(d.rtol),
             atol: self.integrator.atol.unwrap_or(d.atol),
+            arithmetic,
         };
         if solver.record_every == 0 {
             return Err(inv("record.every", "must be at least 1".to_string()));
@@ -648,5 +666,19 @@ start = "0.5 s"
         let v = Vehicle::preset("bmw-320i").unwrap();
         let e = s.run_spec(&v, 0.0, "bad.toml").unwrap_err().to_string();
         assert!(e.contains("steering.amplitude"), "{e}");
+    }
+
+    #[test]
+    fn the_arithmetic_is_fast_unless_the_file_asks_for_parity() {
+        let v = Vehicle::preset("bmw-320i").unwrap();
+        let spec = |text: &str| Scenario::from_toml(text, "a.toml").unwrap().run_spec(&v, 0.0, "a.toml");
+        assert_eq!(spec(GOOD).unwrap().solver.arithmetic, Arithmetic::Fast);
+        let parity = format!("{GOOD}[integrator]\narithmetic = \"parity\"\n");
+        assert_eq!(spec(&parity).unwrap().solver.arithmetic, Arithmetic::Parity);
+        let e = spec(&parity.replace("parity", "exact")).unwrap_err().to_string();
+        assert!(
+            e.contains("integrator.arithmetic") && e.contains("`exact`") && e.contains("fast, parity"),
+            "{e}"
+        );
     }
 }
