@@ -1,5 +1,6 @@
-//! Benchmarks of the hot path: each model's right-hand side, RK4 runs of 10 s at 1 ms, and a
-//! bare hand-written loop of the single-track equations as the no-abstraction baseline.
+//! Benchmarks of the hot path: each model's right-hand side and RK4 step, RK4 runs of 10 s at
+//! 1 ms, a bare hand-written loop of the single-track equations as the no-abstraction baseline,
+//! and a sweep of 64 runs on one thread (`bench/sweep-scaling.sh` measures the thread scaling).
 //!
 //! Run: `cargo bench -p vdyn --bench hot_path`. Report ratios against the baseline measured in
 //! the same run (the machine is shared): `docs/performance.md` records them.
@@ -9,13 +10,16 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use vdyn::Vehicle;
-use vdyn::integrate::{RightHandSide, integrate_fixed};
+use vdyn::integrate::{RightHandSide, integrate_fixed, rk4_step};
 use vdyn::models::VehicleModel;
 use vdyn::models::{
     ks::KinematicSingleTrack, kst::KinematicSingleTrackTrailer, mb::MultiBody, pm::PointMass,
 };
 use vdyn::models::{rigid6::RigidBody6, st::SingleTrack, std_drift::SingleTrackDrift};
+use vdyn::sim::job::run_kind;
 use vdyn::sim::run::{Control, Method, RunSpec, Solver, StopEvents, simulate};
+use vdyn::sim::scenario::Initial;
+use vdyn::sweep::{Sampling, SweepPlan, Target, Variation};
 
 const G: f64 = 9.81;
 const STEP: f64 = 0.001;
@@ -221,11 +225,15 @@ fn input_of<M: VehicleModel>(values: &[f64]) -> M::Input {
     u
 }
 
+/// The model's right-hand side and one RK4 step (four evaluations and the update) at 1 ms.
 fn derivative_bench<M: VehicleModel>(c: &mut Criterion, name: &str, model: &M, u: &[f64]) {
     let x = model.init(&CORE).expect("init from the core state");
     let u = input_of::<M>(u);
     c.bench_function(&format!("derivative/{name}"), |b| {
         b.iter(|| model.derivative(black_box(&x), black_box(&u)))
+    });
+    c.bench_function(&format!("rk4_step/{name}"), |b| {
+        b.iter(|| rk4_step(&mut Held(model, black_box(u)), 0.0, black_box(&x), STEP))
     });
 }
 
@@ -320,10 +328,52 @@ fn runs(c: &mut Criterion) {
     group.finish();
 }
 
+/// A grid sweep of 64 runs (8 initial speeds × 8 masses) of `st` for 10 s, RK4 at 1 ms, one row
+/// every 100 steps, run after run on one thread as `vdyn sweep --threads 1` does.
+fn sweep(c: &mut Criterion) {
+    let v = bmw();
+    let variation =
+        |name: &str, target: Target, lo: f64, hi: f64| Variation { name: name.into(), target, lo, hi };
+    let plan = SweepPlan::new(
+        vec![
+            variation("init.v", Target::Init("v".into()), 10.0, 30.0),
+            variation("vehicle.mass", Target::Vehicle("mass".into()), 1000.0, 1400.0),
+        ],
+        Sampling::Grid,
+        8,
+        0,
+    )
+    .expect("plan");
+    let spec = RunSpec {
+        solver: Solver { method: Method::Rk4, step: STEP, record_every: 100, ..Solver::default() },
+        duration: DURATION,
+        stop: StopEvents::default(),
+        control: Control::Raw(INPUT.to_vec()),
+        footprint: None,
+    };
+    let mut group = c.benchmark_group("sweep");
+    group.sample_size(10);
+    group.bench_function("st_64_runs_of_10s_one_thread", |b| {
+        b.iter(|| {
+            (0..plan.len())
+                .map(|i| {
+                    let values = plan.values(i);
+                    let vehicle = v.with_parameter("mass", values[1]).expect("mass");
+                    let initial = Initial::Init([0.0, 0.0, 0.0, values[0], 0.0, 0.0, 0.0]);
+                    let run =
+                        run_kind(vdyn::models::ModelKind::St, &vehicle, &initial, &spec, G).expect("run");
+                    run.rows.len()
+                })
+                .sum::<usize>()
+        })
+    });
+    group.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().warm_up_time(std::time::Duration::from_millis(500))
         .measurement_time(std::time::Duration::from_secs(3));
-    targets = elementary, derivatives, runs
+    targets = elementary, derivatives, runs, sweep
 }
 criterion_main!(benches);
