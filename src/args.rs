@@ -64,7 +64,6 @@ impl Edge {
     }
 }
 
-/// Reads a vehicle from a preset name or a TOML file path.
 /// The arithmetic named by option `option` (`fast` or `parity`).
 pub fn arithmetic(option: &str, name: &str) -> Result<vdyn::models::Arithmetic> {
     use vdyn::models::Arithmetic;
@@ -77,6 +76,7 @@ pub fn arithmetic(option: &str, name: &str) -> Result<vdyn::models::Arithmetic> 
     })
 }
 
+/// Reads a vehicle from a preset name or a TOML file path.
 pub fn load_vehicle(spec: &str, edge: &Edge) -> Result<Vehicle> {
     if find_preset(spec).is_some() {
         return Ok(Vehicle::preset(spec)?);

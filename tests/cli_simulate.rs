@@ -406,3 +406,87 @@ fn rigid6_records_its_zyx_euler_angles() {
     assert!((last[iy] - want).abs() < 1e-9 * want, "yaw {} vs {want}", last[iy]);
     assert!(last[ip].abs() < 1e-12 && last[ir].abs() < 1e-12);
 }
+
+#[test]
+fn arithmetic_flag_and_key_choose_the_models_rounding() {
+    // The library's parity run is CommonRoad's arithmetic (crates/vdyn/tests/commonroad_parity.rs);
+    // the CLI must write exactly its rows with --arithmetic parity, and the fast default must
+    // differ from them in rounding only.
+    use vdyn::models::{Arithmetic, ModelKind};
+    use vdyn::sim::job::run_kind;
+    use vdyn::sim::{Control, Initial, RunSpec, Solver, StopEvents};
+    let flags = |arithmetic: Option<&str>| {
+        let csv = tmp(&format!("arith-{}.csv", arithmetic.unwrap_or("default")));
+        let mut args =
+            vec!["simulate", "--model", "mb", "--vehicle", "bmw-320i", "--init", "0,0,0.02,15,0,0,0"];
+        args.extend(["--input", "0.05,0.5", "--duration", "0.5", "--record-every", "100", "-o"]);
+        args.push(csv.to_str().unwrap());
+        if let Some(a) = arithmetic {
+            args.extend(["--arithmetic", a]);
+        }
+        args.extend(["--summary", "-"]);
+        let summary: Value = serde_json::from_str(&ok(&args)).unwrap();
+        (
+            summary["arithmetic"].as_str().unwrap().to_string(),
+            Csv::parse(&std::fs::read_to_string(&csv).unwrap()),
+        )
+    };
+    let library = |arithmetic: Arithmetic| {
+        let spec = RunSpec {
+            solver: Solver { record_every: 100, arithmetic, ..Solver::default() },
+            duration: 0.5,
+            stop: StopEvents::default(),
+            control: Control::Raw(vec![0.05, 0.5]),
+            footprint: None,
+        };
+        let vehicle = vdyn::Vehicle::preset("bmw-320i").unwrap();
+        let initial = Initial::Init([0.0, 0.0, 0.02, 15.0, 0.0, 0.0, 0.0]);
+        run_kind(ModelKind::Mb, &vehicle, &initial, &spec, 9.81).unwrap().rows
+    };
+    let (name, parity) = flags(Some("parity"));
+    assert_eq!(name, "parity");
+    assert_eq!(parity.rows, library(Arithmetic::Parity));
+    let (name, fast) = flags(None);
+    assert_eq!(name, "fast");
+    assert_eq!(fast.rows, library(Arithmetic::Fast));
+    assert_ne!(fast.rows, parity.rows);
+
+    // A scenario file's key, and the flag over it.
+    let file = tmp("arith.toml");
+    std::fs::write(
+        &file,
+        "vehicle = \"bmw-320i\"\nmodel = \"st\"\nduration = \"0.1 s\"\ninputs = [0.0, 0.0]\n\
+         [initial]\nv = \"15 m/s\"\n[integrator]\narithmetic = \"parity\"\n",
+    )
+    .unwrap();
+    let out = tmp("arith-file.csv");
+    let run = |extra: &[&str]| -> Value {
+        let mut args =
+            vec!["simulate", file.to_str().unwrap(), "-o", out.to_str().unwrap(), "--summary", "-"];
+        args.extend(extra);
+        serde_json::from_str(&ok(&args)).unwrap()
+    };
+    assert_eq!(run(&[])["arithmetic"], "parity");
+    assert_eq!(run(&["--arithmetic", "fast"])["arithmetic"], "fast");
+    // Models with one arithmetic say so.
+    let ks = ok(&[
+        "simulate",
+        "--model",
+        "ks",
+        "--vehicle",
+        "bmw-320i",
+        "--init",
+        "0,0,0,10,0,0,0",
+        "--duration",
+        "0.1",
+        "-o",
+        out.to_str().unwrap(),
+        "--summary",
+        "-",
+    ]);
+    assert_eq!(serde_json::from_str::<Value>(&ks).unwrap()["arithmetic"], "parity");
+    fails_with(
+        &["simulate", file.to_str().unwrap(), "-o", out.to_str().unwrap(), "--arithmetic", "exact"],
+        &["--arithmetic", "`exact`", "fast, parity"],
+    );
+}

@@ -381,6 +381,7 @@ pub fn summary_table(rec: &Recorded, vehicle: &str, a: &SimulateArgs) -> Table {
     let mut t = Table::new(format!("vdyn simulate: model {} on {vehicle}", s.model));
     t.note("axes: x east, y north, yaw counter-clockwise, steer left positive (CommonRoad)");
     t.text("integrator", format!("{:?}", s.integrator).to_lowercase())
+        .text("arithmetic", s.arithmetic.name())
         .num("end time", s.end_time_s, "s")
         .text("stopped by", s.stop_reason)
         .num("rows recorded", rec.rows.len() as f64, "")

@@ -6,7 +6,7 @@ use crate::output::{Table, print, print_json};
 use anyhow::{Result, anyhow, bail};
 use clap::Args;
 use serde::Serialize;
-use vdyn::models::ModelKind;
+use vdyn::models::{ModelKind, VehicleModel};
 use vdyn::sim::PurePursuit;
 use vdyn::sim::derived::{Understeer, circle_sweep, lat_accel_gain, yaw_rate_gain};
 use vdyn::sim::loads::WheelLoads;
@@ -47,6 +47,9 @@ pub struct UndersteerArgs {
     /// Simulated time per speed for the run to settle.
     #[arg(long, allow_hyphen_values = true, default_value = "20s")]
     settle: String,
+    /// Arithmetic of st and mb: fast (default) or parity (CommonRoad's rounding, bit for bit).
+    #[arg(long, default_value = "fast")]
+    arithmetic: String,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -127,9 +130,12 @@ pub fn run(a: &UndersteerArgs, edge: &Edge) -> Result<()> {
     };
     let g = edge.ctx.gravity;
     let l = vehicle.wheelbase();
-    let result =
-        vdyn::with_model!(kind, &vehicle, |model| sweep(&model, driver, radius, &speeds, settle, l, g))
-            .map_err(|e| anyhow!("--model {}: {e}", kind.name()))??;
+    let arithmetic = crate::args::arithmetic("--arithmetic", &a.arithmetic)?;
+    let result = vdyn::with_model!(kind, &vehicle, |mut model| {
+        model.set_arithmetic(arithmetic);
+        sweep(&model, driver, radius, &speeds, settle, l, g)
+    })
+    .map_err(|e| anyhow!("--model {}: {e}", kind.name()))??;
     let mut warnings = Vec::new();
     for p in &result.points {
         let driven = p.speed_mps / p.yaw_rate_radps.abs().max(1e-12);

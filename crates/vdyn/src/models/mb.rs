@@ -510,6 +510,10 @@ impl VehicleModel for MultiBody {
     fn set_arithmetic(&mut self, arithmetic: Arithmetic) {
         self.arithmetic = arithmetic;
     }
+
+    fn arithmetic(&self) -> Arithmetic {
+        self.arithmetic
+    }
 }
 
 #[cfg(test)]

@@ -241,6 +241,10 @@ impl VehicleModel for SingleTrack {
     fn set_arithmetic(&mut self, arithmetic: Arithmetic) {
         self.arithmetic = arithmetic;
     }
+
+    fn arithmetic(&self) -> Arithmetic {
+        self.arithmetic
+    }
 }
 
 /// Standard outputs of a CG-referenced planar state `[x, y, δ, v, ψ, ψ̇, β, …]` and its

@@ -253,6 +253,8 @@ pub struct Summary {
     pub model: &'static str,
     /// The integration method.
     pub integrator: Method,
+    /// The arithmetic the model ran in: `fast` or `parity` (models with one arithmetic: `parity`).
+    pub arithmetic: Arithmetic,
     /// Time of the last row [s].
     pub end_time_s: f64,
     /// Why the run ended: `duration`, `speed_zero`, `cone_hit`, `wheel_lift`.
@@ -446,13 +448,14 @@ impl<M: VehicleModel> RightHandSide<M::State> for HeldRhs<'_, M> {
     }
 }
 
-/// Where a plain fixed-step run met a non-finite state: the step (t₀, x₀) → (t₁, x₁) and the
-/// first time a normal load reached zero before it.
+/// Where a plain fixed-step run met a non-finite state: the step (t₀, x₀) → (t₁, x₁), the
+/// number of finite steps before it, and the first time a normal load reached zero.
 struct Fault<S> {
     t0: f64,
     x0: S,
     t1: f64,
     x1: S,
+    steps: usize,
     lift_time: Option<f64>,
 }
 
@@ -484,7 +487,7 @@ fn plain_fixed_steps<S: StateVector>(
             crate::integrate::euler_step(f, t, &x, h)
         };
         if x1.as_ref().iter().any(|v| !v.is_finite()) {
-            return Err(Box::new(Fault { t0: t, x0: x, t1, x1, lift_time }));
+            return Err(Box::new(Fault { t0: t, x0: x, t1, x1, steps: i, lift_time }));
         }
         if lift_time.is_none() && min_load(&x1) <= 0.0 {
             lift_time = Some(t1);
@@ -614,6 +617,9 @@ fn non_finite<M: VehicleModel>(
 
 /// Runs `model` from `x0` as `spec` says, with `gravity` [m/s²] for the summary in g.
 ///
+/// The model runs in the arithmetic it was built with; `spec.solver.arithmetic` is applied where
+/// a model is built from its kind ([`crate::sim::job::run_kind`]).
+///
 /// Pure: no I/O, so sweeps can call it in parallel.
 pub fn simulate<M: WheelLoads>(
     model: &M,
@@ -725,7 +731,10 @@ pub fn simulate<M: WheelLoads>(
                 };
                 match done {
                     Ok(n) => steps = n,
-                    Err(e) => return Err(non_finite(model, e.t1, &e.x1, e.t0, &e.x0, e.lift_time)),
+                    Err(e) => {
+                        steps = e.steps;
+                        return Err(non_finite(model, e.t1, &e.x1, e.t0, &e.x0, e.lift_time));
+                    }
                 }
             }
             // With stop events or cones: each step keeps its start and both end slopes for the
@@ -1003,6 +1012,7 @@ fn summarise<M: WheelLoads>(
     Summary {
         model: model.info().name,
         integrator: method,
+        arithmetic: model.arithmetic(),
         end_time_s: get(ci_t),
         stop_reason,
         peak_lat_accel_mps2: peak_ay,

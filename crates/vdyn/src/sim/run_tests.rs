@@ -98,10 +98,27 @@ fn constant_steer_traces_the_exact_circle_with_every_integrator() {
 #[test]
 fn the_plain_loop_and_the_event_loop_step_identically() {
     // A run without stop events takes the plain fixed-step loop; asking for an event that never
-    // fires (speed zero while accelerating) takes the general one. Same steps, same rows, bit for
-    // bit, with raw and with open-loop control.
+    // fires (speed zero while driving on) takes the general one. Same steps, same rows, same
+    // summary, bit for bit, with raw, open-loop and closed-loop control (the driver keeps a
+    // search hint between calls, so its calls must come in the same order too).
     let steer = Signal::Step { start: 0.1, amplitude: 0.05, rise_time: 0.2 };
-    for control in [Control::Raw(vec![0.01, 0.5]), Control::OpenLoop { steer: Some(steer), accel: None }] {
+    let driver = PurePursuit {
+        wheelbase: M.l,
+        cg_to_rear_axle: M.b,
+        lookahead_time: 0.5,
+        lookahead_min: 4.0,
+        max_steer: 0.6,
+        target_speed: 6.0,
+        speed_gain: 1.0,
+        max_accel: 3.0,
+        max_brake: 8.0,
+    };
+    let course = Course::path_only("circle", Path::circle(30.0, true, 4000).unwrap());
+    for control in [
+        Control::Raw(vec![0.01, 0.5]),
+        Control::OpenLoop { steer: Some(steer), accel: None },
+        Control::Driver { driver, course: Box::new(course) },
+    ] {
         for method in [Method::Rk4, Method::Euler] {
             let plain = spec(control.clone(), 2.345, method);
             let mut watched = plain.clone();
@@ -111,6 +128,8 @@ fn the_plain_loop_and_the_event_loop_step_identically() {
             assert_eq!(a.summary.stop_reason, "duration");
             assert_eq!(b.summary.stop_reason, "duration");
             assert_eq!(a.rows, b.rows, "{method:?} {control:?}");
+            assert_eq!(a.summary, b.summary, "{method:?} {control:?}");
+            assert_eq!(a.summary.steps, 2345);
             assert_eq!(a.rows.last().unwrap()[0], 2.345);
         }
     }
@@ -313,6 +332,8 @@ fn a_blow_up_stops_with_the_state_name_near_the_closed_form_time() {
                 assert_eq!((*model, *state, *count, *total), ("test-riccati", "wild", 1, 2), "{err}");
                 assert!(*time > 0.45 && *time < 0.6, "{method:?}: blow-up at {time} s, t* = 0.5 s");
                 assert!((*time - *last_time - 0.001).abs() < 1e-12);
+                // Every finite step is counted, in either loop.
+                assert_eq!(d.partial.summary.steps, (*last_time / 0.001).round() as usize, "{method:?}");
                 assert_eq!(*lift_time, None);
             }
             other => panic!("{method:?}: expected NonFinite, got {other:?}"),
