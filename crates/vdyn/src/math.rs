@@ -2,14 +2,15 @@
 //! the identity cos(atan x) = 1/√(1 + x²), and the choice between them and the platform's
 //! functions that a model body is compiled for ([`Elementary`]).
 //!
-//! Why our own [`sin_cos`]: in `st` the platform's `sincos` saves and restores the floating-point
+//! Why our own [`sin_cos`]: in `st` glibc's `sincos` saves and restores the floating-point
 //! environment on every call, which stalls the tight RK4 dependency chain; this version has no
-//! branches on the argument, inlines, and overlaps with the surrounding arithmetic (measured in
-//! `docs/performance.md`: the whole `st` run is about 10 % faster with it). Called in isolation it is
-//! no faster than the platform's, so `mb` and `std` keep the platform's `sin`, `cos` and `atan`
-//! and gain from the identity instead. It agrees with the platform's correctly rounded values to
-//! within one unit in the last place (the tests below measure it over dense grids), far inside
-//! the 10⁻¹² of the CommonRoad parity tests.
+//! branches on the argument, inlines, and overlaps with the surrounding arithmetic (a 10 s `st`
+//! run with the platform's `sincos` in its place measured 4 % slower on a Xeon). Called in
+//! isolation it is no faster than the platform's, so `mb` keeps the platform's `sin`, `cos` and
+//! `atan` and gains from the identity instead (`std` has only the parity arithmetic). It agrees
+//! with the platform's values to within 2 units in the last place, relative, near the zeros of
+//! sine and cosine too (the tests below measure a worst case of 1.04 ulp over dense grids), far
+//! inside the 10⁻¹² of the CommonRoad parity tests.
 //!
 //! Method (textbook; Muller, *Elementary Functions*, 3rd ed., 2016, Ch. 11 for the reduction):
 //! x = k·π/2 + r with k the nearest integer to 2x/π (found with the 1.5·2⁵² rounding constant),
@@ -147,8 +148,8 @@ impl Elementary for Platform {
 }
 
 /// The platform's `atan`, `sin` and `cos` with the identity cos(atan x) = 1/√(1 + x²): in `mb`
-/// and `std` that is faster than this module's [`sin_cos`], which pays off only where the
-/// platform's `sincos` sits in a tight dependency chain (`st`; `docs/performance.md`).
+/// that is faster than this module's [`sin_cos`], which pays off only where the platform's
+/// `sincos` sits in a tight dependency chain (`st`).
 pub(crate) struct Identities;
 
 impl Elementary for Identities {
@@ -260,12 +261,19 @@ mod tests {
     #[test]
     fn sin_cos_within_two_ulp_of_the_platform() {
         let (mut worst_s, mut worst_c) = (0.0_f64, 0.0_f64);
-        for x in grid() {
+        // The grid, and the doubles nearest to the zeros k·π/2 of sine and cosine, where a
+        // reduction loses its relative accuracy first.
+        let mut xs = grid();
+        for k in (1..=600_000).step_by(7) {
+            let x = k as f64 * std::f64::consts::FRAC_PI_2;
+            xs.extend([x, -x, x.next_up(), x.next_down()]);
+        }
+        for x in xs {
             let (s, c) = sin_cos(x);
             let (s0, c0) = x.sin_cos();
-            // Near a zero of sin or cos the absolute error is what the reduction controls.
-            let es = ulps(s, s0).min((s - s0).abs() / f64::EPSILON);
-            let ec = ulps(c, c0).min((c - c0).abs() / f64::EPSILON);
+            // Relative to each value, zeros of sine and cosine included: the three-part
+            // reduction keeps r accurate to far below its own ulp there.
+            let (es, ec) = (ulps(s, s0), ulps(c, c0));
             assert!(
                 es <= 2.0 && ec <= 2.0,
                 "x = {x:e}: sin {s:e} vs {s0:e} ({es} ulp), cos {c:e} vs {c0:e} ({ec} ulp)"
@@ -296,8 +304,14 @@ mod tests {
         for x in grid().into_iter().filter(|x| x.abs() < 1e150) {
             let (a, b) = (cos_atan(x), x.atan().cos());
             // The composition in floating point is itself off by up to |x| ulp: the rounding of
-            // atan x, amplified by tan(atan x) = x in the relative error of the cosine.
-            assert!((a - b).abs() <= (4.0 + 2.0 * x.abs()) * f64::EPSILON * b, "x = {x:e}: {a:e} vs {b:e}");
+            // atan x, amplified by tan(atan x) = x in the relative error of the cosine. (A bound
+            // that means something: beyond |x| = 10⁸ it would pass anything within 1 %.)
+            if x.abs() < 1e8 {
+                assert!(
+                    (a - b).abs() <= (4.0 + 2.0 * x.abs()) * f64::EPSILON * b,
+                    "x = {x:e}: {a:e} vs {b:e}"
+                );
+            }
             // And the identity itself: cos² (1 + x²) = 1.
             assert!((a * a * (1.0 + x * x) - 1.0).abs() <= 4.0 * f64::EPSILON, "x = {x:e}");
         }

@@ -93,33 +93,34 @@ fn every_model_matches_commonroad_on_random_states() {
     eprintln!("largest relative differences: {worst:?}");
 }
 
-/// In [`Arithmetic::Parity`] the models that have a fast arithmetic (`st`, `mb`) evaluate
-/// CommonRoad's expressions in CommonRoad's order with the platform's `libm`: on the same
-/// platform their derivatives are CommonRoad's bit for bit. (The fast default is held to the
-/// 10⁻¹² of the test above.)
+/// In [`Arithmetic::Parity`] (the only arithmetic of `ks`, `kst` and `std`; on request for `st`
+/// and `mb`) the models evaluate CommonRoad's expressions in CommonRoad's order with the
+/// platform's `libm`: on the same platform their derivatives are CommonRoad's bit for bit (a
+/// zero may differ in sign only). The fast default is held to the 10⁻¹² of the test above.
 #[test]
 fn parity_arithmetic_is_bit_identical_to_commonroad() {
-    use vdyn::models::{Arithmetic, VehicleModel, mb::MultiBody, st::SingleTrack};
-    let mut checked = 0;
-    for case in CASES.iter().filter(|c| c.model == "st" || c.model == "mb") {
+    use vdyn::models::{Arithmetic, VehicleModel};
+    let mut checked: std::collections::BTreeMap<&str, usize> = Default::default();
+    for case in CASES {
         let vehicle = Vehicle::preset(case.vehicle).unwrap();
-        let got: Vec<f64> = if case.model == "st" {
-            let m = SingleTrack::new(&vehicle).unwrap().with_arithmetic(Arithmetic::Parity);
-            m.derivative(case.x.try_into().unwrap(), case.u.try_into().unwrap()).to_vec()
-        } else {
-            let m = MultiBody::new(&vehicle).unwrap().with_arithmetic(Arithmetic::Parity);
-            m.derivative(case.x.try_into().unwrap(), case.u.try_into().unwrap()).to_vec()
-        };
+        let kind = ModelKind::from_name(case.model).unwrap();
+        let got = with_model!(kind, &vehicle, |mut model| {
+            model.set_arithmetic(Arithmetic::Parity);
+            derivative_dyn(&model, case.x, case.u)
+        })
+        .unwrap()
+        .unwrap();
         for (i, (g, w)) in got.iter().zip(case.f).enumerate() {
             assert!(
-                g.to_bits() == w.to_bits() || g == w,
+                g.to_bits() == w.to_bits() || (*g == 0.0 && *w == 0.0),
                 "{} on {} ({}), component {i}: {g:e} vs {w:e}",
                 case.model,
                 case.vehicle,
                 case.regime
             );
         }
-        checked += 1;
+        *checked.entry(case.model).or_default() += 1;
     }
-    assert!(checked >= 36, "{checked}");
+    assert_eq!(checked.keys().copied().collect::<Vec<_>>(), ["ks", "kst", "mb", "st", "std"], "{checked:?}");
+    assert!(checked.values().all(|&n| n >= 18), "{checked:?}");
 }
