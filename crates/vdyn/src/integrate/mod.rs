@@ -103,7 +103,7 @@ fn check_finite<S: StateVector>(t: f64, y: &S) -> Result<(), IntegrateError> {
 }
 
 /// One explicit Euler step: y₁ = y₀ + h f(t₀, y₀).
-#[inline]
+#[inline(always)]
 pub fn euler_step<S: StateVector>(f: &mut impl RightHandSide<S>, t: f64, y: &S, h: f64) -> S {
     let k1 = f.eval(t, y);
     axpy(y, &[(h, &k1)])
@@ -117,7 +117,7 @@ pub fn euler_step_from<S: StateVector>(y: &S, k1: &S, h: f64) -> S {
 
 /// One classic RK4 step: k₁ = f(t, y), k₂ = f(t + h/2, y + h k₁/2), k₃ = f(t + h/2, y + h k₂/2),
 /// k₄ = f(t + h, y + h k₃), y₁ = y + h (k₁ + 2k₂ + 2k₃ + k₄)/6.
-#[inline]
+#[inline(always)]
 pub fn rk4_step<S: StateVector>(f: &mut impl RightHandSide<S>, t: f64, y: &S, h: f64) -> S {
     let k1 = f.eval(t, y);
     rk4_step_from(f, t, y, &k1, h)
@@ -126,7 +126,7 @@ pub fn rk4_step<S: StateVector>(f: &mut impl RightHandSide<S>, t: f64, y: &S, h:
 /// [`rk4_step`] with its first stage k₁ = f(t, y) already known: a stepping loop that needs
 /// f(t₁, y₁) anyway (for dense output or events) passes it on as the next step's k₁, so that
 /// each step costs four evaluations of f, not five.
-#[inline]
+#[inline(always)]
 pub fn rk4_step_from<S: StateVector>(f: &mut impl RightHandSide<S>, t: f64, y: &S, k1: &S, h: f64) -> S {
     let k1 = *k1;
     let k2 = f.eval(t + 0.5 * h, &axpy(y, &[(0.5 * h, &k1)]));
