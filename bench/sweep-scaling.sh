@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Sweep throughput on 1 thread and on all cores, in one run on this machine, and their ratio.
-# Usage: bench/sweep-scaling.sh [RUNS_PER_AXIS]   (default 12: a 12 x 12 grid = 144 runs of 10 s)
+# Usage: bench/sweep-scaling.sh [RUNS_PER_AXIS]   (default 20: a 20 x 20 grid = 400 runs of 10 s;
+# shorter sweeps finish in tens of milliseconds, where start-up and a shared machine's noise blur
+# the ratio)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-n=${1:-12}
+n=${1:-20}
 cargo build --release --quiet
 vdyn=target/release/vdyn
 cores=$(nproc)
