@@ -68,15 +68,7 @@ impl InputLimits {
     pub fn acceleration(&self, v: f64, accel: f64) -> f64 {
         let pos_limit =
             if v > self.switch_speed { self.accel_max * self.switch_speed / v } else { self.accel_max };
-        if (v <= self.speed_min && accel <= 0.0) || (v >= self.speed_max && accel >= 0.0) {
-            0.0
-        } else if accel <= -self.accel_max {
-            -self.accel_max
-        } else if accel >= pos_limit {
-            pos_limit
-        } else {
-            accel
-        }
+        self.clip_acceleration(v, pos_limit, accel)
     }
 
     /// [`InputLimits::acceleration`] with the power limit a_max v_S/v computed as a_max v_S ·
@@ -86,6 +78,13 @@ impl InputLimits {
     pub fn acceleration_given_inverse_speed(&self, v: f64, inv_v: f64, accel: f64) -> f64 {
         let pos_limit =
             if v > self.switch_speed { self.accel_max * self.switch_speed * inv_v } else { self.accel_max };
+        self.clip_acceleration(v, pos_limit, accel)
+    }
+
+    /// CommonRoad's cases in CommonRoad's order: no acceleration beyond the speed range, then the
+    /// braking limit, then the drive limit `pos_limit` (computed by the caller, with 1/v or /v).
+    #[inline(always)]
+    fn clip_acceleration(&self, v: f64, pos_limit: f64, accel: f64) -> f64 {
         if (v <= self.speed_min && accel <= 0.0) || (v >= self.speed_max && accel >= 0.0) {
             0.0
         } else if accel <= -self.accel_max {

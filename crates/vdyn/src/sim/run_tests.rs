@@ -95,6 +95,21 @@ fn constant_steer_traces_the_exact_circle_with_every_integrator() {
     }
 }
 
+/// The path-following driver for the kinematic test model, aiming at `target_speed` [m/s].
+fn driver_for(target_speed: f64) -> PurePursuit {
+    PurePursuit {
+        wheelbase: M.l,
+        cg_to_rear_axle: M.b,
+        lookahead_time: 0.5,
+        lookahead_min: 4.0,
+        max_steer: 0.6,
+        target_speed,
+        speed_gain: 1.0,
+        max_accel: 3.0,
+        max_brake: 8.0,
+    }
+}
+
 #[test]
 fn the_plain_loop_and_the_event_loop_step_identically() {
     // A run without stop events takes the plain fixed-step loop; asking for an event that never
@@ -102,17 +117,7 @@ fn the_plain_loop_and_the_event_loop_step_identically() {
     // summary, bit for bit, with raw, open-loop and closed-loop control (the driver keeps a
     // search hint between calls, so its calls must come in the same order too).
     let steer = Signal::Step { start: 0.1, amplitude: 0.05, rise_time: 0.2 };
-    let driver = PurePursuit {
-        wheelbase: M.l,
-        cg_to_rear_axle: M.b,
-        lookahead_time: 0.5,
-        lookahead_min: 4.0,
-        max_steer: 0.6,
-        target_speed: 6.0,
-        speed_gain: 1.0,
-        max_accel: 3.0,
-        max_brake: 8.0,
-    };
+    let driver = driver_for(6.0);
     let course = Course::path_only("circle", Path::circle(30.0, true, 4000).unwrap());
     for control in [
         Control::Raw(vec![0.01, 0.5]),
@@ -185,17 +190,7 @@ fn open_loop_steer_rate_input_tracks_the_maneuver() {
 #[test]
 fn driver_on_a_circle_settles_at_yaw_rate_v_over_r() {
     let (r, v) = (30.0, 12.0);
-    let driver = PurePursuit {
-        wheelbase: M.l,
-        cg_to_rear_axle: M.b,
-        lookahead_time: 0.5,
-        lookahead_min: 4.0,
-        max_steer: 0.6,
-        target_speed: v,
-        speed_gain: 1.0,
-        max_accel: 3.0,
-        max_brake: 8.0,
-    };
+    let driver = driver_for(v);
     let course = Course::path_only("circle", Path::circle(r, true, 4000).unwrap());
     let mut s = spec(Control::Driver { driver, course: Box::new(course) }, 20.0, Method::Dopri5);
     s.solver.rtol = 1e-6;
