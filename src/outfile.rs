@@ -9,6 +9,9 @@
 //!   temporary one (on drop).
 //! - A missing output directory is an error naming the option and the directory; so is a target that
 //!   is itself a directory.
+//! - A target that exists and is not a regular file (`/dev/null`, a named pipe, a terminal) is
+//!   written in place: renaming over it would replace the device with a file. A symbolic link is
+//!   followed, so the link stays and the file it points to is replaced.
 //! - A closed stdout pipe (`vdyn simulate ... -o - | head`) is a quiet, successful end: the write
 //!   error keeps its `BrokenPipe` kind, and `main` recognises it anywhere in the error chain.
 //!
@@ -43,6 +46,11 @@ pub struct Output {
 #[derive(Debug)]
 enum Sink {
     Stdout(BufWriter<io::Stdout>),
+    /// An existing target that is not a regular file, written in place; `what` names it in errors.
+    InPlace {
+        file: BufWriter<File>,
+        what: String,
+    },
     File {
         /// The buffered temporary file (taken on finish).
         file: Option<BufWriter<File>>,
@@ -99,7 +107,20 @@ impl Output {
         if is_stdout(target) {
             return Ok(Output { sink: Sink::Stdout(BufWriter::new(io::stdout())) });
         }
-        let path = PathBuf::from(target);
+        let mut path = PathBuf::from(target);
+        if std::fs::symlink_metadata(&path).is_ok_and(|m| m.file_type().is_symlink()) {
+            // Replace what the link points to, not the link (a dangling link stays an error below).
+            path = std::fs::canonicalize(&path)
+                .with_context(|| format!("{option}: cannot follow the link `{target}`"))?;
+        }
+        if std::fs::metadata(&path).is_ok_and(|m| !m.is_file()) {
+            let file = std::fs::OpenOptions::new()
+                .write(true)
+                .open(&path)
+                .with_context(|| format!("{option}: cannot open `{target}` for writing"))?;
+            let what = format!("{option}: writing `{target}`");
+            return Ok(Output { sink: Sink::InPlace { file: BufWriter::new(file), what } });
+        }
         let name = path.file_name().map_or_else(|| "output".into(), |n| n.to_string_lossy().into_owned());
         let temp = parent_dir(&path).join(format!(".{name}.vdyn-tmp-{}", std::process::id()));
         let file = File::create(&temp)
@@ -125,6 +146,7 @@ impl Output {
     pub fn finish(mut self) -> Result<()> {
         match &mut self.sink {
             Sink::Stdout(w) => w.flush().context("writing to standard output"),
+            Sink::InPlace { file, what } => file.flush().with_context(|| what.clone()),
             Sink::File { file, temp, target, option } => {
                 let Some(w) = file.take() else { return Ok(()) };
                 let f = w
@@ -146,6 +168,7 @@ impl Write for Output {
     fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
         match &mut self.sink {
             Sink::Stdout(w) => w.write(buf),
+            Sink::InPlace { file, .. } => file.write(buf),
             Sink::File { file: Some(w), .. } => w.write(buf),
             Sink::File { file: None, .. } => Err(io::Error::other("output already finished")),
         }
@@ -154,6 +177,7 @@ impl Write for Output {
     fn flush(&mut self) -> io::Result<()> {
         match &mut self.sink {
             Sink::Stdout(w) => w.flush(),
+            Sink::InPlace { file, .. } => file.flush(),
             Sink::File { file: Some(w), .. } => w.flush(),
             Sink::File { file: None, .. } => Ok(()),
         }
@@ -247,6 +271,36 @@ mod tests {
         assert!(r.is_err());
         assert_eq!(std::fs::read_to_string(&target).ok().as_deref(), Some("complete old contents\n"));
         assert_eq!(entries(&d), vec!["out.csv".to_string()]);
+    }
+
+    #[test]
+    fn devices_and_pipes_are_written_in_place_and_links_followed() {
+        use std::os::unix::fs::FileTypeExt;
+        let d = temp_dir("special");
+        // A named pipe stands for /dev/null and its kind: renaming a file over it would replace it.
+        let fifo = d.join("pipe");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status().is_ok_and(|s| s.success());
+        if made {
+            let reader = {
+                let fifo = fifo.clone();
+                std::thread::spawn(move || std::fs::read_to_string(fifo).unwrap_or_default())
+            };
+            write_text("-o", &fifo.to_string_lossy(), "through the pipe\n").unwrap_or_else(|e| panic!("{e}"));
+            // Checked before joining: a replaced pipe would leave the reader waiting for a writer.
+            let kind = std::fs::symlink_metadata(&fifo).map(|m| m.file_type().is_fifo());
+            assert!(matches!(kind, Ok(true)), "the pipe must stay a pipe: {kind:?}");
+            assert_eq!(reader.join().ok().as_deref(), Some("through the pipe\n"));
+        } else {
+            eprintln!("mkfifo is not available: the named-pipe case is not exercised");
+        }
+        // A link to a regular file: the link stays, the file behind it is replaced atomically.
+        let real = d.join("real.csv");
+        std::fs::write(&real, "old\n").unwrap_or_else(|e| panic!("{e}"));
+        let link = d.join("link.csv");
+        std::os::unix::fs::symlink(&real, &link).unwrap_or_else(|e| panic!("{e}"));
+        write_text("-o", &link.to_string_lossy(), "new\n").unwrap_or_else(|e| panic!("{e}"));
+        assert!(std::fs::symlink_metadata(&link).is_ok_and(|m| m.file_type().is_symlink()));
+        assert_eq!(std::fs::read_to_string(&real).ok().as_deref(), Some("new\n"));
     }
 
     #[test]
