@@ -101,51 +101,40 @@ pub fn cos_atan(x: f64) -> f64 {
 }
 
 /// The elementary functions a model evaluates, chosen per [`crate::models::Arithmetic`]: a model
-/// body written once against this trait is compiled for both.
+/// body written once against this trait is compiled for each implementation. The defaults are the
+/// platform's `libm`, composed as written; an implementation overrides what it does otherwise.
 pub(crate) trait Elementary {
     /// atan x.
-    fn atan(x: f64) -> f64;
-    /// (sin x, cos x).
-    fn sin_cos(x: f64) -> (f64, f64);
-    /// sin x.
-    #[inline(always)]
-    fn sin(x: f64) -> f64 {
-        Self::sin_cos(x).0
-    }
-    /// cos x.
-    #[inline(always)]
-    fn cos(x: f64) -> f64 {
-        Self::sin_cos(x).1
-    }
-    /// cos(atan x).
-    fn cos_atan(x: f64) -> f64;
-}
-
-/// The platform's `libm`, composed as written (parity with CommonRoad).
-pub(crate) struct Platform;
-
-impl Elementary for Platform {
     #[inline(always)]
     fn atan(x: f64) -> f64 {
         x.atan()
     }
+    /// (sin x, cos x).
     #[inline(always)]
     fn sin_cos(x: f64) -> (f64, f64) {
         x.sin_cos()
     }
+    /// sin x.
     #[inline(always)]
     fn sin(x: f64) -> f64 {
         x.sin()
     }
+    /// cos x.
     #[inline(always)]
     fn cos(x: f64) -> f64 {
         x.cos()
     }
+    /// cos(atan x).
     #[inline(always)]
     fn cos_atan(x: f64) -> f64 {
         x.atan().cos()
     }
 }
+
+/// The platform's `libm`, composed as written (parity with CommonRoad).
+pub(crate) struct Platform;
+
+impl Elementary for Platform {}
 
 /// The platform's `atan`, `sin` and `cos` with the identity cos(atan x) = 1/√(1 + x²): in `mb`
 /// that is faster than this module's [`sin_cos`], which pays off only where the platform's
@@ -153,22 +142,6 @@ impl Elementary for Platform {
 pub(crate) struct Identities;
 
 impl Elementary for Identities {
-    #[inline(always)]
-    fn atan(x: f64) -> f64 {
-        x.atan()
-    }
-    #[inline(always)]
-    fn sin_cos(x: f64) -> (f64, f64) {
-        x.sin_cos()
-    }
-    #[inline(always)]
-    fn sin(x: f64) -> f64 {
-        x.sin()
-    }
-    #[inline(always)]
-    fn cos(x: f64) -> f64 {
-        x.cos()
-    }
     #[inline(always)]
     fn cos_atan(x: f64) -> f64 {
         cos_atan(x)
