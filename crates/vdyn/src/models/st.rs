@@ -242,8 +242,9 @@ impl VehicleModel for SingleTrack {
         self.arithmetic = arithmetic;
     }
 
+    /// The blend low-speed mode has the parity arithmetic only.
     fn arithmetic(&self) -> Arithmetic {
-        self.arithmetic
+        if self.low_speed == LowSpeed::Blend { Arithmetic::Parity } else { self.arithmetic }
     }
 }
 
@@ -330,6 +331,12 @@ mod tests {
         for v in [0.0, -0.05, -3.0, 0.15] {
             assert!(smooth.derivative(&x(v), &u).iter().all(|c| c.is_finite()));
         }
+        // The blend evaluates the published expressions, whatever arithmetic was asked for, and
+        // says so: at 20 m/s its weight is exactly 1, so it is the parity derivative bit for bit.
+        assert_eq!(smooth.arithmetic(), Arithmetic::Parity);
+        let parity = bmw().with_arithmetic(Arithmetic::Parity);
+        assert_eq!(smooth.derivative(&x(20.0), &u), parity.derivative(&x(20.0), &u));
+        assert_eq!(bmw().arithmetic(), Arithmetic::Fast);
     }
 
     #[test]
