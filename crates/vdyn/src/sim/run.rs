@@ -463,7 +463,6 @@ struct Fault<S> {
 /// that the state lives in registers (the general loop keeps the previous step for event
 /// location). Steps of exactly `step` but the last, which lands on `t_end`; `record` sees every
 /// `record_every`-th state and the last. Returns the number of steps.
-#[allow(clippy::too_many_arguments)]
 #[inline(never)]
 fn plain_fixed_steps<S: StateVector>(
     f: &mut impl RightHandSide<S>,
