@@ -27,6 +27,11 @@ fn ok(args: &[&str]) -> String {
     String::from_utf8(out.stdout).unwrap()
 }
 
+/// The JSON a successful run prints (`--summary -`).
+fn json(args: &[&str]) -> Value {
+    serde_json::from_str(&ok(args)).unwrap()
+}
+
 fn fails_with(args: &[&str], needles: &[&str]) {
     let out = vdyn().args(args).output().unwrap();
     assert!(!out.status.success(), "{args:?} should fail");
@@ -287,7 +292,7 @@ fn wheel_lift_event_stops_where_a_normal_load_reaches_zero() {
     let path = tmp("lift.toml");
     std::fs::write(&path, text).unwrap();
     let csv = tmp("lift.csv");
-    let s: Value = serde_json::from_str(&ok(&[
+    let s = json(&[
         "simulate",
         path.to_str().unwrap(),
         "--step",
@@ -296,8 +301,7 @@ fn wheel_lift_event_stops_where_a_normal_load_reaches_zero() {
         csv.to_str().unwrap(),
         "--summary",
         "-",
-    ]))
-    .unwrap();
+    ]);
     assert_eq!(s["stop_reason"], "wheel_lift", "{s}");
     assert!(s["warnings"].as_array().unwrap().iter().any(|w| w.as_str().unwrap().contains("lifted")));
     let c = Csv::parse(&std::fs::read_to_string(&csv).unwrap());
@@ -351,33 +355,29 @@ fn mb_blow_up_after_wheel_lift_is_a_one_line_error_naming_time_and_state() {
 
 #[test]
 fn clipped_constant_inputs_and_mb_reversing_are_warned_about() {
-    let out = Command::cargo_bin("vdyn")
-        .unwrap()
-        .args(["simulate", "--model", "st", "--vehicle", "bmw-320i", "--init", "0,0,0,20,0,0,0"])
-        .args(["--input", "2,30", "--duration", "0.2", "--summary", "-"])
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let st = ["simulate", "--model", "st", "--vehicle", "bmw-320i", "--init", "0,0,0,20,0,0,0"];
+    let v = json(&[&st[..], &["--input", "2,30", "--duration", "0.2", "--summary", "-"]].concat());
     let w: Vec<&str> = v["warnings"].as_array().unwrap().iter().map(|w| w.as_str().unwrap()).collect();
     // bmw-320i: steering rate limit ±0.4 rad/s, a_max 11.5 m/s² (CommonRoad vehicle 2).
     assert!(w.iter().any(|w| w.contains("steer_rate 2 rad/s") && w.contains("-0.4..0.4")), "{w:?}");
     assert!(w.iter().any(|w| w.contains("accel 30") && w.contains("11.5")), "{w:?}");
-    let within = Command::cargo_bin("vdyn")
-        .unwrap()
-        .args(["simulate", "--model", "st", "--vehicle", "bmw-320i", "--init", "0,0,0,20,0,0,0"])
-        .args(["--input", "0.1,1", "--duration", "0.2", "--summary", "-"])
-        .output()
-        .unwrap();
-    let v: serde_json::Value = serde_json::from_slice(&within.stdout).unwrap();
+    let v = json(&[&st[..], &["--input", "0.1,1", "--duration", "0.2", "--summary", "-"]].concat());
     assert!(v["warnings"].as_array().unwrap().iter().all(|w| !w.as_str().unwrap().contains("clips")));
-    let rev = Command::cargo_bin("vdyn")
-        .unwrap()
-        .args(["simulate", "--model", "mb", "--vehicle", "bmw-320i", "--init", "0,0,0,-3,0,0,0"])
-        .args(["--input", "0,0", "--duration", "0.2", "--summary", "-"])
-        .output()
-        .unwrap();
-    let v: serde_json::Value = serde_json::from_slice(&rev.stdout).unwrap();
+    let v = json(&[
+        "simulate",
+        "--model",
+        "mb",
+        "--vehicle",
+        "bmw-320i",
+        "--init",
+        "0,0,0,-3,0,0,0",
+        "--input",
+        "0,0",
+        "--duration",
+        "0.2",
+        "--summary",
+        "-",
+    ]);
     assert!(
         v["warnings"].as_array().unwrap().iter().any(|w| w.as_str().unwrap().contains("reverses")),
         "{v}"
@@ -425,7 +425,7 @@ fn arithmetic_flag_and_key_choose_the_models_rounding() {
             args.extend(["--arithmetic", a]);
         }
         args.extend(["--summary", "-"]);
-        let summary: Value = serde_json::from_str(&ok(&args)).unwrap();
+        let summary = json(&args);
         (
             summary["arithmetic"].as_str().unwrap().to_string(),
             Csv::parse(&std::fs::read_to_string(&csv).unwrap()),
@@ -464,12 +464,12 @@ fn arithmetic_flag_and_key_choose_the_models_rounding() {
         let mut args =
             vec!["simulate", file.to_str().unwrap(), "-o", out.to_str().unwrap(), "--summary", "-"];
         args.extend(extra);
-        serde_json::from_str(&ok(&args)).unwrap()
+        json(&args)
     };
     assert_eq!(run(&[])["arithmetic"], "parity");
     assert_eq!(run(&["--arithmetic", "fast"])["arithmetic"], "fast");
     // Models with one arithmetic say so.
-    let ks = ok(&[
+    let ks = json(&[
         "simulate",
         "--model",
         "ks",
@@ -484,7 +484,7 @@ fn arithmetic_flag_and_key_choose_the_models_rounding() {
         "--summary",
         "-",
     ]);
-    assert_eq!(serde_json::from_str::<Value>(&ks).unwrap()["arithmetic"], "parity");
+    assert_eq!(ks["arithmetic"], "parity");
     fails_with(
         &["simulate", file.to_str().unwrap(), "-o", out.to_str().unwrap(), "--arithmetic", "exact"],
         &["--arithmetic", "`exact`", "fast, parity"],
