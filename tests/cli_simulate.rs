@@ -388,8 +388,7 @@ fn clipped_constant_inputs_and_mb_reversing_are_warned_about() {
 fn rigid6_records_its_zyx_euler_angles() {
     // A constant yaw torque T_z on the body at rest: yaw ψ(t) = T_z t² / (2 I_zz) exactly (the
     // spin axis stays the body z axis; gravity moves the body but does not turn it).
-    let out = Command::cargo_bin("vdyn")
-        .unwrap()
+    let out = vdyn()
         .args(["simulate", "--model", "rigid6", "--vehicle", "bmw-320i", "--init", "0,0,0,0,0,0,0"])
         .args(["--input", "0,0,0,0,0,500", "--duration", "2", "-o", "-"])
         .output()
