@@ -14,8 +14,8 @@ use anyhow::Result;
 use clap::Args;
 use serde::Serialize;
 use vdyn::statics::{
-    AxleLoadCase, Contact, ContactLaw, FrictionBlock, Grade, PlanarProblem, RollingBody, axle_loads, limits,
-    pull_block, roll, wheel_loads,
+    AxleLoadCase, Contact, ContactLaw, FrictionBlock, Grade, PlanarProblem, RollingBody, WheelLoadCase,
+    axle_loads, limits, pull_block, roll, wheel_loads,
 };
 
 /// The worked solution of a planar problem.
@@ -275,7 +275,7 @@ pub fn all(g: f64) -> Result<Vec<Example>> {
 
     // 4. Three-wheeler.
     let (w3, l1, l2, d, e) = (3000.0, 1.0, 0.8, 0.6, 0.05);
-    let r = wheel_loads(w3, &[(l1, -e), (-l2, d - e), (-l2, -d - e)])?;
+    let r = wheel_loads(&WheelLoadCase::at_rest(w3 / g, g, vec![(l1, -e), (-l2, d - e), (-l2, -d - e)]))?;
     let loads: Vec<f64> = r.wheel_loads_n.iter().map(|n| n.unwrap_or(f64::NAN)).collect();
     let ll = l1 + l2;
     let frr = (e / d + l1 / ll) * w3 / 2.0;

@@ -10,7 +10,7 @@ use crate::output::{Table, fmt_num};
 use anyhow::{Result, bail};
 use clap::Args;
 use vdyn::UnitContext;
-use vdyn::statics::{AxleLoadCase, Grade, LoadLaw, axle_loads, wheel_loads};
+use vdyn::statics::{AxleLoadCase, Grade, LoadLaw, WheelLoadCase, axle_loads, wheel_loads};
 
 /// The long `--help` text (set on the subcommand in `main`, where clap reads it).
 pub const LONG_ABOUT: &str = "Axle loads of a two-axle vehicle under arbitrary conditions (lecture \
@@ -26,18 +26,28 @@ positive, braking negative; drag D_A and hitch pull R_hx positive rearward; R_hz
 downward on the hitch, which is d_h behind the rear axle at height h_h.
 
 With --wheel x,y three or more times (wheel contact positions from the CG, SAE axes: x forward, y \
-right): the static load on each wheel on level ground, in the order given. Three wheels are \
-statically determinate (the lecture's three-wheeler). Four or more are not: vdyn ASSUMES a rigid \
-body on supports of equal stiffness, so the loads are linear in position (N = α + β x + γ y); \
-for a symmetric layout this reproduces the two-axle split.
+right): the load on each wheel, in the order given, on the --grade with --ax, a lateral \
+acceleration --ay (+ right, as turning right) and --drag at --drag-height, from the 3-D balance \
+about the contact plane (h = CG height, from --cg-height or the vehicle):
+
+  Σ N = W cos θ,   Σ N x = −h (W sin θ + m a_x) − h_a D_A,   Σ N y = −h m a_y
+
+Three wheels are statically determinate (the lecture's three-wheeler). Four or more are not: vdyn \
+ASSUMES a rigid body on supports of equal stiffness, so the loads are linear in position \
+(N = α + β x + γ y); for a symmetric rectangle this reproduces the two-axle loads split left and \
+right, with m a_y h / t moved to the outer wheels, half on each axle (t = track). The resultant \
+(resultant_x_m, resultant_y_m) is where the line of action of weight, inertia and drag meets the \
+ground. Hitch loads do not apply with --wheel.
 
 Lift-off: the ground can only push. For two axles and for three wheels a load that would be \
 negative means no quasi-static answer exists: the loads are not printed (JSON null, table \
 \"lifts off\"), the vehicle pitches or tips over, and for two axles the acceleration \
 (lift_off_accel_g) or grade (lift_off_grade_deg) at which the lift-off begins is given. For four \
 or more wheels (equal-stiffness law, stated as `law`) a wheel whose load would be negative carries \
-zero and the loads are solved again on the rest; only when the CG leaves the support polygon of \
-the wheels are all loads null and the body tips (`tips`).";
+zero and the loads are solved again on the rest; only when the resultant leaves the support \
+polygon of the wheels are all loads null and the body tips (`tips`), and the longitudinal or \
+lateral acceleration (tip_accel_g, tip_lateral_accel_g) or grade (tip_grade_deg) at which the \
+tipping begins is given.";
 
 /// Arguments of `vdyn loads`.
 #[derive(Debug, Args)]
@@ -53,6 +63,9 @@ pub struct LoadsArgs {
     /// Longitudinal acceleration a_x (+ forward, − braking), e.g. `-0.5g`.
     #[arg(long, default_value = "0")]
     ax: Acceleration,
+    /// Lateral acceleration a_y (SAE: + right, as turning right), e.g. `0.4g`; with --wheel only.
+    #[arg(long, default_value = "0")]
+    ay: Acceleration,
     /// Aerodynamic drag D_A (+ rearward).
     #[arg(long, default_value = "0")]
     drag: Force,
@@ -85,61 +98,112 @@ pub struct LoadsArgs {
     json: bool,
 }
 
-/// The mass from --mass/--weight or the vehicle, without needing the geometry.
-fn mass_only(v: &VehicleArgs, units: &UnitContext) -> Result<f64> {
-    if let Some(m) = v.mass_flag(units) {
-        return Ok(m);
+/// The mass and CG height from the flags or the vehicle, without needing the axle geometry.
+fn mass_and_height(v: &VehicleArgs, units: &UnitContext) -> Result<(f64, Option<f64>)> {
+    let vehicle = v.vehicle.as_deref().map(|spec| read_vehicle(spec, units)).transpose()?;
+    let height = v.cg_height.as_ref().map(Length::si).or_else(|| vehicle.as_ref().and_then(|v| v.cg_height));
+    match v.mass_flag(units).or_else(|| vehicle.as_ref().and_then(|v| v.mass)) {
+        Some(m) => Ok((m, height)),
+        None => bail!("no mass: give --mass or --weight (or a --vehicle that has `mass`)"),
     }
-    if let Some(spec) = &v.vehicle
-        && let Some(m) = read_vehicle(spec, units)?.mass
-    {
-        return Ok(m);
-    }
-    bail!("no mass: give --mass or --weight (or a --vehicle that has one)")
 }
 
-/// Refuses the two-axle options with --wheel: the wheel loads are static loads on level ground,
-/// so a grade, acceleration, drag or hitch load given with them would be silently ignored.
-fn reject_two_axle_options(a: &LoadsArgs) -> Result<()> {
-    let why = "--grade/--ax/--drag/--hitch-* do not apply with --wheel (static loads on level ground)";
-    let given: [(&str, &str, f64); 5] = [
-        ("--grade", a.grade.text(), a.grade.sign()),
-        ("--ax", a.ax.text(), a.ax.sign()),
-        ("--drag", a.drag.text(), a.drag.sign()),
-        ("--hitch-x", a.hitch_x.text(), a.hitch_x.sign()),
-        ("--hitch-z", a.hitch_z.text(), a.hitch_z.sign()),
-    ];
-    for (opt, text, sign) in given {
+/// Refuses the hitch options with --wheel: the wheel loads take no trailer, so a hitch load given
+/// with them would be silently ignored.
+fn reject_hitch_options(a: &LoadsArgs) -> Result<()> {
+    let why = "hitch loads do not apply with --wheel (the two-axle `loads` takes them)";
+    for (opt, text, sign) in
+        [("--hitch-x", a.hitch_x.text(), a.hitch_x.sign()), ("--hitch-z", a.hitch_z.text(), a.hitch_z.sign())]
+    {
         if sign != 0.0 {
             bail!("{opt} `{text}`: {why}");
         }
     }
-    if let Some(len) = [&a.drag_height, &a.hitch_height, &a.hitch_behind_rear].into_iter().flatten().next() {
+    if let Some(len) = [&a.hitch_height, &a.hitch_behind_rear].into_iter().flatten().next() {
         bail!("{} `{}`: {why}", len.option(), len.text());
-    }
-    if a.small_angle {
-        bail!("--small-angle: {why}");
     }
     Ok(())
 }
 
 fn run_wheels(a: &LoadsArgs, units: &UnitContext) -> Result<()> {
-    reject_two_axle_options(a)?;
+    reject_hitch_options(a)?;
     if a.wheels.len() < 3 {
         bail!(
             "--wheel: give three or more wheel positions (got {}); for two axles omit --wheel",
             a.wheels.len()
         );
     }
-    let mass = mass_only(&a.vehicle, units)?;
+    let (mass, height) = mass_and_height(&a.vehicle, units)?;
     let w = mass * units.gravity;
-    let pos: Vec<(f64, f64)> = a.wheels.iter().map(|v| v.si()).map(|[x, y]| (x, y)).collect();
-    let r = wheel_loads(w, &pos)?;
+    let angle = a.grade.si();
+    let grade = if a.small_angle { Grade::small_angle(angle) } else { Grade::exact(angle) };
+    let accel = a.ax.si_with(units)?;
+    let lateral_accel = a.ay.si_with(units)?;
+    let drag = a.drag.si();
+    let needs_h = accel != 0.0 || lateral_accel != 0.0 || angle != 0.0 || drag != 0.0;
+    let cg_height = match height {
+        Some(h) => h,
+        None if !needs_h => 0.0,
+        None => bail!(
+            "no CG height: give --cg-height (or a --vehicle that has `cg_height`); needed with --grade, --ax, --ay or --drag"
+        ),
+    };
+    let drag_height = match &a.drag_height {
+        Some(l) => l.si(),
+        None if drag != 0.0 => bail!("--drag-height: required when --drag is non-zero"),
+        None => 0.0,
+    };
+    let positions: Vec<(f64, f64)> = a.wheels.iter().map(|v| v.si()).map(|[x, y]| (x, y)).collect();
+    let case = WheelLoadCase {
+        mass,
+        gravity: units.gravity,
+        positions,
+        cg_height,
+        grade,
+        accel,
+        lateral_accel,
+        drag,
+        drag_height,
+    };
+    let r = wheel_loads(&case)?;
+    let pos = &case.positions;
+    let (total, sum_nx, sum_ny) = case.moments();
     let explain = a.explain.then(|| {
         let mut e = Explain::default();
         e.line(format!("W = m g = {} × {} = {}", q(mass, "kg"), q(units.gravity, "m/s²"), q(w, "N")));
-        e.line("Equilibrium of the body on level ground (SAE: x forward, y right, z down, about the CG):");
-        e.line("  ΣFz = 0:  Σ Nᵢ = W;   ΣTx = 0:  Σ Nᵢ yᵢ = 0;   ΣTy = 0:  Σ Nᵢ xᵢ = 0");
+        e.line("Equilibrium about the contact plane below the CG (SAE: x forward, y right, z down; h = CG height):");
+        e.line("  ΣFz = 0:  Σ Nᵢ = W cos θ");
+        e.line("  ΣTy = 0:  Σ Nᵢ xᵢ = −h (W sin θ + m aₓ) − h_a D_A");
+        e.line("  ΣTx = 0:  Σ Nᵢ yᵢ = −h m a_y");
+        e.line(format!(
+            "  Σ Nᵢ = {} × {} = {}",
+            q(w, "N"),
+            fmt_num(grade.cos),
+            q(total, "N")
+        ));
+        e.line(format!(
+            "  Σ Nᵢ xᵢ = −{} × ({} × {} + {} × {}) − {} × {} = {}",
+            q(cg_height, "m"),
+            q(w, "N"),
+            fmt_num(grade.sin),
+            q(mass, "kg"),
+            q(accel, "m/s²"),
+            q(drag_height, "m"),
+            q(drag, "N"),
+            q(sum_nx, "N·m")
+        ));
+        e.line(format!(
+            "  Σ Nᵢ yᵢ = −{} × {} × {} = {}",
+            q(cg_height, "m"),
+            q(mass, "kg"),
+            q(lateral_accel, "m/s²"),
+            q(sum_ny, "N·m")
+        ));
+        e.line(format!(
+            "Resultant in the contact plane: X = {}, Y = {} (the body stands while it lies in the support polygon)",
+            q(r.resultant_x_m, "m"),
+            q(r.resultant_y_m, "m")
+        ));
         if pos.len() == 3 {
             e.line("Three wheels: three equations, three unknowns (statically determinate; the lecture's three-wheeler).");
         } else {
@@ -155,15 +219,15 @@ fn run_wheels(a: &LoadsArgs, units: &UnitContext) -> Result<()> {
         if !r.tips {
             let n: Vec<f64> = r.wheel_loads_n.iter().map(|n| n.unwrap_or(0.0)).collect();
             let sum: f64 = n.iter().sum();
-            let mx: f64 = n.iter().zip(&pos).map(|(n, p)| n * p.0).sum();
-            let my: f64 = n.iter().zip(&pos).map(|(n, p)| n * p.1).sum();
+            let mx: f64 = n.iter().zip(pos).map(|(n, p)| n * p.0).sum();
+            let my: f64 = n.iter().zip(pos).map(|(n, p)| n * p.1).sum();
             let tidy = |v: f64| if v.abs() < 1e-9 * w { 0.0 } else { v };
             e.line(format!("Check: Σ N = {}, Σ N x = {}, Σ N y = {}", q(sum, "N"), q(tidy(mx), "N·m"), q(tidy(my), "N·m")));
         }
         e
     });
     let mut t = Table::new(format!(
-        "Static wheel loads ({} wheels, {})",
+        "Wheel loads ({} wheels, {})",
         pos.len(),
         match r.law {
             LoadLaw::StaticallyDeterminate => "statically determinate",
@@ -189,15 +253,46 @@ fn run_wheels(a: &LoadsArgs, units: &UnitContext) -> Result<()> {
                 .to_string(),
         },
     );
+    t.text("resultant (X, Y)", format!("({}, {}) m", fmt_num(r.resultant_x_m), fmt_num(r.resultant_y_m)));
+    if let (Some(a), Some(ag)) = (r.tip_accel_mps2, r.tip_accel_g) {
+        t.text("tipping begins at a_x", format!("{} m/s² ({} g)", fmt_num(a), fmt_num(ag)));
+    }
+    if let (Some(a), Some(ag)) = (r.tip_lateral_accel_mps2, r.tip_lateral_accel_g) {
+        t.text("tipping begins at a_y", format!("{} m/s² ({} g)", fmt_num(a), fmt_num(ag)));
+    }
+    if let Some(deg) = r.tip_grade_deg {
+        t.text("tipping begins at grade", format!("{} deg", fmt_num(deg)));
+    }
+    t.num("tractive force needed", r.tractive_force_n, "N")
+        .num("lateral force needed", r.lateral_force_n, "N")
+        .num("weight W", r.weight_n, "N");
     let list = |v: &[usize]| v.iter().map(|i| (i + 1).to_string()).collect::<Vec<_>>().join(", ");
     let warnings: Vec<String> = if r.tips {
+        let mut begins = Vec::new();
+        if let (Some(a), Some(ag)) = (r.tip_accel_mps2, r.tip_accel_g) {
+            begins.push(format!("a_x = {} m/s² ({} g)", fmt_num(a), fmt_num(ag)));
+        }
+        if let (Some(a), Some(ag)) = (r.tip_lateral_accel_mps2, r.tip_lateral_accel_g) {
+            begins.push(format!("a_y = {} m/s² ({} g)", fmt_num(a), fmt_num(ag)));
+        }
+        if let Some(deg) = r.tip_grade_deg {
+            begins.push(format!("a grade of {} deg", fmt_num(deg)));
+        }
+        let begins = if begins.is_empty() {
+            String::new()
+        } else {
+            format!("; tipping begins at {} (each with the other conditions as given)", begins.join(", at "))
+        };
         vec![format!(
-            "LIFT-OFF: the CG lies outside the support polygon of the wheels (wheel {} would need a negative load): the body tips over, no quasi-static loads exist",
+            "LIFT-OFF: the resultant of weight, inertia and drag meets the ground at ({}, {}) m, outside the support polygon of the wheels ({} {} would need a negative load): the body tips over, no quasi-static loads exist{begins}",
+            fmt_num(r.resultant_x_m),
+            fmt_num(r.resultant_y_m),
+            if r.lift_off.len() == 1 { "wheel" } else { "wheels" },
             list(&r.lift_off)
         )]
     } else if !r.lift_off.is_empty() {
         vec![format!(
-            "LIFT-OFF: wheel {} carries no load (the equal-stiffness law would need a negative one); the loads are solved again on the other wheels, which still hold the CG inside their support polygon",
+            "LIFT-OFF: wheel {} carries no load (the equal-stiffness law would need a negative one); the loads are solved again on the other wheels, whose support polygon still holds the resultant",
             list(&r.lift_off)
         )]
     } else {
@@ -212,6 +307,12 @@ pub fn run(a: &LoadsArgs) -> Result<()> {
     let units = a.gravity.units();
     if !a.wheels.is_empty() {
         return run_wheels(a, &units);
+    }
+    if a.ay.sign() != 0.0 {
+        bail!(
+            "--ay `{}`: a lateral acceleration needs the track: give the wheel positions with --wheel x,y (three or more)",
+            a.ay.text()
+        );
     }
     let v = a.vehicle.resolve(&units)?;
     let mass = v.require_mass()?;

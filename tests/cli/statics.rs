@@ -811,25 +811,216 @@ fn negative_values_with_a_space_and_wheel_lift_off() {
 }
 
 #[test]
-fn loads_with_wheels_refuses_the_two_axle_options() {
+fn loads_with_wheels_refuses_the_hitch_and_two_axles_refuse_ay() {
     let wheels =
         ["loads", "--vehicle", "bmw-320i", "--wheel", "1,0", "--wheel", "-1,0.5", "--wheel", "-1,-0.5"];
-    let why = "do not apply with --wheel (static loads on level ground)";
+    let why = "hitch loads do not apply with --wheel";
     for (extra, opt) in [
-        (&["--grade", "5%"][..], "--grade"),
-        (&["--ax", "0.3g"][..], "--ax"),
-        (&["--drag", "300N", "--drag-height", "0.5m"][..], "--drag"),
         (&["--hitch-x", "500N"][..], "--hitch-x"),
         (&["--hitch-z", "500N"][..], "--hitch-z"),
         (&["--hitch-height", "0.4m"][..], "--hitch-height"),
-        (&["--small-angle"][..], "--small-angle"),
+        (&["--hitch-behind-rear", "0.4m"][..], "--hitch-behind-rear"),
     ] {
         fails_with(&[&wheels[..], extra].concat(), &[opt, why]);
     }
     // Explicit zeros are harmless: the level static loads, W/2 ahead and W/4 on each rear wheel.
-    let v = json(&[&wheels[..], &["--grade", "0deg", "--ax", "0g", "--json"]].concat());
+    let v = json(&[&wheels[..], &["--grade", "0deg", "--ax", "0g", "--hitch-x", "0N", "--json"]].concat());
     let n = v["wheel_loads_n"].as_array().unwrap();
     assert!(close(n[0].as_f64().unwrap(), 2.0 * n[1].as_f64().unwrap()));
+    // A lateral acceleration needs the track, which two axles do not have.
+    fails_with(&["loads", "--vehicle", "bmw-320i", "--ay", "0.3g"], &["--ay", "0.3g", "--wheel"]);
+    // The CG height is needed once anything moves the resultant; the drag needs its height.
+    let bare = ["loads", "--mass", "900kg", "--wheel", "1,0", "--wheel", "-1,0.5", "--wheel", "-1,-0.5"];
+    for extra in [
+        &["--ay", "0.2g"][..],
+        &["--ax", "1m/s^2"],
+        &["--grade", "3deg"],
+        &["--drag", "100N", "--drag-height", "1m"],
+    ] {
+        fails_with(&[&bare[..], extra].concat(), &["--cg-height", "cg_height"]);
+    }
+    fails_with(
+        &[&bare[..], &["--cg-height", "0.5m", "--drag", "100N"]].concat(),
+        &["--drag-height", "required"],
+    );
+    fails_with(&[&bare[..], &["--cg-height", "0.5m", "--ay", "3kg"]].concat(), &["--ay", "3kg"]);
+    fails_with(&["loads", "--wheel", "1,0", "--wheel", "-1,0.5", "--wheel", "-1,-0.5"], &["mass", "--mass"]);
+}
+
+/// The loads of `vdyn loads --wheel ...` as numbers (a null, a tipped body, panics).
+fn wheel_numbers(v: &Value) -> Vec<f64> {
+    v["wheel_loads_n"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(8))]
+
+    /// A symmetric rectangle on a grade, accelerating, against drag and cornering: Gillespie's
+    /// eqs. 2-3/2-4 (written out here) split left and right, and the equal-stiffness plane moves
+    /// m a_y h/(2t) from each right wheel to the left wheel of its axle (so each axle carries
+    /// N_left − N_right = m a_y h/t). The two-axle `loads` gives the same axle sums.
+    #[test]
+    fn rectangle_is_the_two_axle_loads_split_with_lateral_transfer(
+        b in 0.9..1.6f64, c in 1.0..1.8f64, t in 1.3..1.7f64, h in 0.3..0.6f64, deg in -6.0..6.0f64,
+        axg in -0.3..0.3f64, ayg in -0.3..0.3f64, drag in 0.0..600.0f64, ha in 0.4..1.0f64,
+    ) {
+        let m = 1300.0;
+        let w = m * G;
+        let (b_, c_, t_, h_, deg_, ax_, ay_, d_, ha_) = (
+            format!("{b}m"), format!("{c}m"), format!("{t}m"), format!("{h}m"), format!("{deg}deg"),
+            format!("{axg}g"), format!("{ayg}g"), format!("{drag}N"), format!("{ha}m"),
+        );
+        let common = ["loads", "--mass", "1300kg", "--cg-height", &h_, "--grade", &deg_, "--ax", &ax_,
+            "--drag", &d_, "--drag-height", &ha_];
+        let (fl, fr, rl, rr) = (
+            format!("--wheel={b},{}", -t / 2.0), format!("--wheel={b},{}", t / 2.0),
+            format!("--wheel={},{}", -c, -t / 2.0), format!("--wheel={},{}", -c, t / 2.0),
+        );
+        let v = json(&[&common[..], &[&fl, &fr, &rl, &rr, "--ay", &ay_, "--json"]].concat());
+        let th = deg.to_radians();
+        let l = b + c;
+        let wf = (w * c * th.cos() - m * axg * G * h - drag * ha - w * h * th.sin()) / l;
+        let wr = w * th.cos() - wf;
+        let dn = m * ayg * G * h / (2.0 * t);
+        let n = wheel_numbers(&v);
+        for (got, want) in n.iter().zip([wf / 2.0 + dn, wf / 2.0 - dn, wr / 2.0 + dn, wr / 2.0 - dn]) {
+            prop_assert!(close(*got, want), "{n:?}: {got} vs {want}");
+        }
+        prop_assert_eq!(&v["law"], "equal_stiffness");
+        prop_assert!(close(f(&v, "lateral_force_n"), m * ayg * G));
+        // Against the two-axle subcommand's own output for the same case.
+        let two = json(&[&common[..], &["--cg-to-front", &b_, "--cg-to-rear", &c_, "--json"]].concat());
+        prop_assert!(close(n[0] + n[1], f(&two, "front_axle_n")) && close(n[2] + n[3], f(&two, "rear_axle_n")));
+        prop_assert!(close(f(&v, "tractive_force_n"), f(&two, "tractive_force_n")));
+        let _ = t_;
+    }
+
+    /// The lecture's three-wheeler (front wheel at (l₁, −e), rear at (−l₂, ±d − e)) accelerating
+    /// and cornering on level ground: F_F = (W l₂ − m a_x h)/L, F_RR − F_LR = (e W − m a_y h)/d.
+    #[test]
+    fn three_wheeler_accelerating_and_cornering(
+        l1 in 0.8..1.4f64, l2 in 0.6..1.0f64, d in 0.5..0.7f64, e in -0.05..0.05f64, h in 0.3..0.6f64,
+        axg in -0.2..0.2f64, ayg in -0.15..0.15f64,
+    ) {
+        let m = 400.0;
+        let w = m * G;
+        let args = [
+            "loads".to_string(), "--mass".into(), "400kg".into(), format!("--cg-height={h}m"),
+            format!("--ax={axg}g"), format!("--ay={ayg}g"), format!("--wheel={l1},{}", -e),
+            format!("--wheel={},{}", -l2, d - e), format!("--wheel={},{}", -l2, -d - e), "--json".into(),
+        ];
+        let v = json(&args);
+        let l = l1 + l2;
+        let ff = (w * l2 - m * axg * G * h) / l;
+        let diff = (e * w - m * ayg * G * h) / d;
+        let want = [ff, (w - ff + diff) / 2.0, (w - ff - diff) / 2.0];
+        let n = wheel_numbers(&v);
+        for (got, want) in n.iter().zip(want) {
+            prop_assert!(close(*got, want), "{n:?} vs {want}");
+        }
+        prop_assert_eq!(&v["statically_determinate"], true);
+    }
+}
+
+#[test]
+fn wheel_loads_tip_at_the_closed_form_thresholds() {
+    // Rectangle b = 1.2 m, c = 1.5 m, t = 1.5 m, h = 0.6 m: sideways at |a_y|/g = (t/2)/h = 1.25,
+    // backwards at a_x/g = c/h = 2.5, forwards at −b/h = −2, uphill at atan(c/h).
+    let base = [
+        "loads",
+        "--mass",
+        "1000kg",
+        "--cg-height",
+        "60cm",
+        "--wheel",
+        "1.2,-0.75",
+        "--wheel",
+        "1.2,0.75",
+        "--wheel=-1.5,-0.75",
+        "--wheel=-1.5,0.75",
+    ];
+    let tipped = |extra: &[&str]| {
+        let v = json(&[&base[..], extra, &["--json"]].concat());
+        assert_eq!(v["tips"], true, "{v}");
+        assert!(v["wheel_loads_n"].as_array().unwrap().iter().all(Value::is_null), "{v}");
+        v
+    };
+    let v = tipped(&["--ay", "1.3g"]);
+    assert!((f(&v, "tip_lateral_accel_g") - 1.25).abs() < 1e-9, "{v}");
+    assert!((f(&v, "tip_lateral_accel_mps2") - 1.25 * G).abs() < 1e-8);
+    // The plane law would pull the lighter rear axle's inner (right) wheel.
+    assert_eq!(v["lift_off"], serde_json::json!([3]), "{v}");
+    assert!(v["tip_accel_g"].is_null() && v["tip_grade_deg"].is_null());
+    let v = tipped(&["--ay=-14m/s^2"]);
+    assert!((f(&v, "tip_lateral_accel_g") + 1.25).abs() < 1e-9, "{v}");
+    let v = tipped(&["--ax", "2.6g"]);
+    assert!((f(&v, "tip_accel_g") - 2.5).abs() < 1e-9, "{v}");
+    let v = tipped(&["--ax=-2.1g"]);
+    assert!((f(&v, "tip_accel_g") + 2.0).abs() < 1e-9, "{v}");
+    let v = tipped(&["--grade", "70deg"]);
+    assert!((f(&v, "tip_grade_deg") - (1.5f64 / 0.6).atan().to_degrees()).abs() < 1e-9, "{v}");
+    // Just inside the lateral threshold it stands; the inner (right) wheels, all at y = t/2, carry
+    // what ΣTx leaves them: W/2 − m a_y h/t = (W/2)(1 − (a_y/g)/1.25).
+    let v = json(&[&base[..], &["--ay", "1.24g", "--json"]].concat());
+    assert_eq!(v["tips"], false);
+    let n = wheel_numbers(&v);
+    let w = 1000.0 * G;
+    assert!(close(n[1] + n[3], w / 2.0 * (1.0 - 1.24 / 1.25)), "{n:?}");
+    // The table says where it tips and names the unit.
+    let t = text(&[&base[..], &["--ay", "1.3g"]].concat());
+    assert!(t.contains("lifts off") && t.contains("tipping begins at a_y") && t.contains("1.25 g"), "{t}");
+    assert!(t.contains("outside the support polygon"), "{t}");
+}
+
+#[test]
+fn wheel_loads_take_units_and_explain() {
+    let wheels =
+        ["--wheel", "45in,-29in", "--wheel", "45in,29in", "--wheel=-63in,-29in", "--wheel=-63in,29in"];
+    let imperial = json(
+        &[
+            &[
+                "loads",
+                "--weight",
+                "3300lbf",
+                "--cg-height",
+                "21in",
+                "--ay",
+                "0.4g",
+                "--ax=-8ft/s^2",
+                "--json",
+            ][..],
+            &wheels[..],
+        ]
+        .concat(),
+    );
+    let si = json(&[
+        "loads",
+        "--mass",
+        &format!("{}kg", 3300.0 * LBF / G),
+        "--cg-height",
+        "0.5334m",
+        "--ay",
+        "3.924m/s^2",
+        "--ax=-2.4384m/s^2",
+        "--wheel",
+        "1.143,-0.7366",
+        "--wheel",
+        "1.143,0.7366",
+        "--wheel=-1.6002,-0.7366",
+        "--wheel=-1.6002,0.7366",
+        "--json",
+    ]);
+    for (a, b) in wheel_numbers(&imperial).iter().zip(wheel_numbers(&si)) {
+        assert!(close(*a, b), "{a} vs {b}");
+    }
+    let t = text(
+        &[
+            &["loads", "--weight", "3300lbf", "--cg-height", "21in", "--ay", "0.4g", "--explain"][..],
+            &wheels[..],
+        ]
+        .concat(),
+    );
+    assert!(t.contains("Σ Nᵢ yᵢ = −h m a_y") && t.contains("Resultant"), "{t}");
 }
 
 #[test]

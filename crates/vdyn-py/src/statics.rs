@@ -7,7 +7,9 @@ use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::PyString;
 use vdyn::UnitContext;
-use vdyn::statics::{AxleLoadCase, Grade, StaticsError, axle_loads, limits as limits_of, wheel_loads};
+use vdyn::statics::{
+    AxleLoadCase, Grade, StaticsError, WheelLoadCase, axle_loads, limits as limits_of, wheel_loads,
+};
 use vdyn::units::{Dimension, parse_quantity};
 
 /// `value` (an SI number or a string with a unit of `dim`, `g` read with `units`), or an error
@@ -168,14 +170,18 @@ impl Basics {
 /// `front_fraction`, `tractive_force_n`, `weight_n`, `lift_off` (axles needing a negative load).
 ///
 /// Wheels: `wheels=[(x, y), ...]` contact positions from the CG [m] (SAE: x forward, y right),
-/// three or more, with `mass` or a vehicle's mass, on level ground. Four or more assume a rigid
-/// body on equal-stiffness supports. Fields: `wheel_loads_n` (in the order given),
-/// `statically_determinate`, `lift_off` (indices, 0-based).
+/// three or more, with `mass` or a vehicle's mass, on the `grade` with `ax`, a lateral
+/// acceleration `ay` (+ right) and `drag` at `drag_height` (then `cg_height` is needed; no hitch
+/// loads). Four or more assume a rigid body on equal-stiffness supports. Fields: those of
+/// `vdyn loads --wheel ... --json`: `wheel_loads_n` (in the order given),
+/// `statically_determinate`, `law`, `lift_off` (indices, 0-based), `tips`, `resultant_x_m`,
+/// `resultant_y_m`, `tip_accel_g`, `tip_lateral_accel_g`, `tip_grade_deg`, ...
 #[pyfunction]
 #[pyo3(signature = (
     vehicle = None, *, mass = None, cg_height = None, cg_to_front_axle = None, cg_to_rear_axle = None,
-    grade = None, small_angle = false, ax = None, drag = None, drag_height = None, hitch_x = None,
-    hitch_z = None, hitch_height = None, hitch_behind_rear = None, wheels = None, gravity = None
+    grade = None, small_angle = false, ax = None, ay = None, drag = None, drag_height = None,
+    hitch_x = None, hitch_z = None, hitch_height = None, hitch_behind_rear = None, wheels = None,
+    gravity = None
 ))]
 #[allow(clippy::too_many_arguments, reason = "the keyword arguments of vdyn loads' options")]
 pub fn loads<'py>(
@@ -188,6 +194,7 @@ pub fn loads<'py>(
     grade: Option<&Bound<'py, PyAny>>,
     small_angle: bool,
     ax: Option<&Bound<'py, PyAny>>,
+    ay: Option<&Bound<'py, PyAny>>,
     drag: Option<&Bound<'py, PyAny>>,
     drag_height: Option<&Bound<'py, PyAny>>,
     hitch_x: Option<&Bound<'py, PyAny>>,
@@ -200,20 +207,15 @@ pub fn loads<'py>(
     let units = gravity_units(gravity)?;
     let given = |v: Option<&Bound<'py, PyAny>>| v.is_some_and(|v| !v.is_none());
     if let Some(w) = wheels.filter(|w| !w.is_none()) {
-        let two_axle = [
-            ("grade", given(grade)),
-            ("ax", given(ax)),
-            ("drag", given(drag)),
-            ("drag_height", given(drag_height)),
+        let hitch = [
             ("hitch_x", given(hitch_x)),
             ("hitch_z", given(hitch_z)),
             ("hitch_height", given(hitch_height)),
             ("hitch_behind_rear", given(hitch_behind_rear)),
-            ("small_angle", small_angle),
         ];
-        if let Some((name, _)) = two_axle.iter().find(|(_, g)| *g) {
+        if let Some((name, _)) = hitch.iter().find(|(_, g)| *g) {
             return Err(errors::input_error(format!(
-                "{name}: does not apply with wheels= (static loads on level ground)"
+                "{name}: hitch loads do not apply with wheels= (the two-axle loads take them)"
             )));
         }
         let mut positions = Vec::new();
@@ -232,21 +234,58 @@ pub fn loads<'py>(
                 positions.len()
             )));
         }
-        let m = match optional(mass, Dimension::Mass, "mass", &units)? {
-            Some(m) => m,
-            None => match vehicle.filter(|v| !v.is_none()) {
-                Some(v) => crate::vehicle::resolve(v)?.mass.ok_or_else(|| {
-                    errors::input_error("mass: the vehicle has no mass, give mass=".to_string())
-                })?,
-                None => {
-                    return Err(errors::input_error(
-                        "mass: give mass= (or a vehicle that has one)".to_string(),
-                    ));
-                }
-            },
+        let v = vehicle.filter(|v| !v.is_none()).map(crate::vehicle::resolve).transpose()?;
+        let m = match (optional(mass, Dimension::Mass, "mass", &units)?, v.as_ref().and_then(|v| v.mass)) {
+            (Some(m), _) | (None, Some(m)) => m,
+            (None, None) => {
+                return Err(errors::input_error(
+                    "mass: give mass= (or a vehicle that has `mass`)".to_string(),
+                ));
+            }
         };
-        let r = wheel_loads(m * units.gravity, &positions).map_err(|e| from_statics("loads", e))?;
+        let height = optional(cg_height, Dimension::Length, "cg_height", &units)?
+            .or_else(|| v.as_ref().and_then(|v| v.cg_height));
+        let grade = grade_of(grade, small_angle, &units)?;
+        let accel = optional(ax, Dimension::Acceleration, "ax", &units)?.unwrap_or(0.0);
+        let lateral_accel = optional(ay, Dimension::Acceleration, "ay", &units)?.unwrap_or(0.0);
+        let drag = optional(drag, Dimension::Force, "drag", &units)?.unwrap_or(0.0);
+        let needs_h = accel != 0.0 || lateral_accel != 0.0 || grade.angle != 0.0 || drag != 0.0;
+        let cg_height = match height {
+            Some(h) => h,
+            None if !needs_h => 0.0,
+            None => {
+                return Err(errors::input_error(
+                    "cg_height: give cg_height= (or a vehicle that has `cg_height`); needed with grade, ax, ay or drag"
+                        .to_string(),
+                ));
+            }
+        };
+        let drag_height = match optional(drag_height, Dimension::Length, "drag_height", &units)? {
+            Some(l) => l,
+            None if drag != 0.0 => {
+                return Err(errors::input_error("drag_height: required when drag is non-zero".to_string()));
+            }
+            None => 0.0,
+        };
+        let case = WheelLoadCase {
+            mass: m,
+            gravity: units.gravity,
+            positions,
+            cg_height,
+            grade,
+            accel,
+            lateral_accel,
+            drag,
+            drag_height,
+        };
+        let r = wheel_loads(&case).map_err(|e| from_statics("loads", e))?;
         return result(py, &r, "loads");
+    }
+    if given(ay) {
+        return Err(errors::input_error(
+            "ay: a lateral acceleration needs the track: give the wheel positions with wheels=[(x, y), ...]"
+                .to_string(),
+        ));
     }
     let v = basics(vehicle, mass, cg_height, cg_to_front_axle, cg_to_rear_axle, &units)?;
     let m = v.require_mass()?;

@@ -55,6 +55,24 @@ def test_three_wheel_loads_are_statically_determinate():
     assert vdyn.loads(mass=300, wheels=[(-1, 0), (-0.5, 0.6), (-0.5, -0.6)]).lift_off == [0]
 
 
+def test_three_wheeler_cornering_and_its_tipping_point():
+    # The same three-wheeler, CG 0.5 m high, turning right at a_y: moments about the x axis in the
+    # contact plane give N_RR − N_RL = −m a_y h / d (d = 0.6 m, the rear half-track) and the front
+    # load is unchanged. The body tips when the resultant Y = −a_y h/g leaves the triangle: its
+    # left edge from (1, 0) to (−0.5, −0.6) is at Y = −0.6 (1 − X) / 1.5 = −0.4 m at X = 0, so at
+    # a_y = 0.4/0.5 g = 0.8 g.
+    w, h, d = 300 * G, 0.5, 0.6
+    wheels = [(1, 0), (-0.5, 0.6), (-0.5, -0.6)]
+    r = vdyn.loads(mass=300, cg_height=h, ay="0.3g", wheels=wheels)
+    front, right, left = r.wheel_loads_n
+    assert front == pytest.approx(w / 3, rel=1e-12)
+    assert right - left == pytest.approx(-300 * 0.3 * G * h / d, rel=1e-12)
+    assert r.resultant_y_m == pytest.approx(-0.3 * h, rel=1e-12)
+    tipped = vdyn.loads(mass=300, cg_height=h, ay="0.9g", wheels=wheels)
+    assert tipped.tips is True and tipped.wheel_loads_n == [None, None, None]
+    assert tipped.tip_lateral_accel_g == pytest.approx(0.8, rel=1e-9)
+
+
 @pytest.mark.parametrize(
     "kwargs, flags",
     [
@@ -74,6 +92,17 @@ def test_three_wheel_loads_are_statically_determinate():
         (
             dict(mass=300, wheels=[(1, 0.1), (-0.5, 0.6), (-0.5, -0.6), (0.2, 0.0)]),
             ["--mass", "300", "--wheel", "1,0.1", "--wheel", "-0.5,0.6", "--wheel", "-0.5,-0.6", "--wheel", "0.2,0"],
+        ),
+        (
+            dict(mass=300, cg_height="40 cm", ax="-0.4g", ay="0.5g", grade="4%", drag=200, drag_height=0.7,
+                 wheels=[(1, 0.1), (-0.5, 0.6), (-0.5, -0.6), (0.2, 0.0)]),
+            ["--mass", "300", "--cg-height", "40cm", "--ax", "-0.4g", "--ay", "0.5g", "--grade", "4%", "--drag", "200",
+             "--drag-height", "0.7", "--wheel", "1,0.1", "--wheel", "-0.5,0.6", "--wheel", "-0.5,-0.6", "--wheel", "0.2,0"],
+        ),
+        (
+            dict(mass=300, cg_height=0.5, ay="1.5g", wheels=[(1, 0), (-0.5, 0.6), (-0.5, -0.6)]),
+            ["--mass", "300", "--cg-height", "0.5", "--ay", "1.5g", "--wheel", "1,0", "--wheel", "-0.5,0.6",
+             "--wheel", "-0.5,-0.6"],
         ),
     ],
 )
@@ -134,8 +163,12 @@ def test_statics_errors_name_the_argument_and_the_value():
         vdyn.loads("bmw-320i", drag=100)
     with pytest.raises(vdyn.InputError, match=r"^wheels: give three or more wheel positions \(got 2\)"):
         vdyn.loads(mass=300, wheels=[(1, 0), (-1, 0)])
-    with pytest.raises(vdyn.InputError, match=r"^ax: does not apply with wheels="):
-        vdyn.loads(mass=300, wheels=[(1, 0), (-1, 0.5), (-1, -0.5)], ax=1)
+    with pytest.raises(vdyn.InputError, match=r"^hitch_x: hitch loads do not apply with wheels="):
+        vdyn.loads(mass=300, wheels=[(1, 0), (-1, 0.5), (-1, -0.5)], hitch_x=1)
+    with pytest.raises(vdyn.InputError, match=r"^cg_height: give cg_height="):
+        vdyn.loads(mass=300, wheels=[(1, 0), (-1, 0.5), (-1, -0.5)], ay="0.2g")
+    with pytest.raises(vdyn.InputError, match=r"^ay: a lateral acceleration needs the track"):
+        vdyn.loads("bmw-320i", ay="0.2g")
     with pytest.raises(vdyn.InputError, match=r"^vehicle: the CG position is not fixed"):
         vdyn.loads(mass=1000)
     with pytest.raises(vdyn.InputError, match=r"^mass: -5 must be positive"):

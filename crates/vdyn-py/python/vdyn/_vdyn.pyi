@@ -217,6 +217,7 @@ def loads(
     grade: Optional[Quantity] = None,
     small_angle: bool = False,
     ax: Optional[Quantity] = None,
+    ay: Optional[Quantity] = None,
     drag: Optional[Quantity] = None,
     drag_height: Optional[Quantity] = None,
     hitch_x: Optional[Quantity] = None,
@@ -235,8 +236,11 @@ def loads(
     ``ax`` [m/s², ``"-0.5g"``] forward positive; ``drag`` D_A [N] rearward at ``drag_height``;
     ``hitch_x`` R_hx [N] rearward at ``hitch_height``; ``hitch_z`` R_hz [N] downward,
     ``hitch_behind_rear`` d_h behind the rear axle. With ``wheels=[(x, y), ...]`` (≥ 3 contacts
-    from the CG [m], SAE: x forward, y right; level ground): ``wheel_loads_n``,
-    ``statically_determinate``, ``lift_off`` (0-based indices)."""
+    from the CG [m], SAE: x forward, y right) the 3-D loads on the ``grade`` with ``ax``, a
+    lateral acceleration ``ay`` [m/s², ``"0.4g"``] (+ right) and ``drag`` (no hitch loads):
+    ``wheel_loads_n``, ``statically_determinate``, ``law``, ``lift_off`` (0-based indices),
+    ``tips``, ``resultant_x_m``, ``resultant_y_m``, ``tip_accel_g``, ``tip_lateral_accel_g``,
+    ``tip_grade_deg``, ``tractive_force_n``, ``lateral_force_n``, ``weight_n``."""
 
 def limits(
     vehicle: Optional[VehicleLike] = None,

@@ -10,8 +10,8 @@
 //! limit, kinetic sliding, lifted off). [`planar`] solves it; [`mod@axle_loads`], [`mod@limits`] express
 //! the lecture's analyses as cases of it and keep Gillespie's closed forms beside them as oracles.
 //! A rolling wheel adds its spin equation J·θ̈ = ΣT ([`wheel`]); a block on a floor is the
-//! one-contact case with no rotation ([`friction`]). Static loads on three or more wheels in 3-D
-//! are in [`mod@wheel_loads`].
+//! one-contact case with no rotation ([`friction`]). Loads on three or more wheels in 3-D (on a
+//! grade, with longitudinal and lateral acceleration and drag) are in [`mod@wheel_loads`].
 //!
 //! Sign conventions (SAE J670): x forward, z down, pitch moment Ty positive nose-up. Positions
 //! are measured from the CG. Grade θ is positive uphill (the vehicle faces up the slope); the
@@ -52,7 +52,7 @@ pub use friction::{BlockState, FrictionBlock, FrictionResult, SlideDirection, pu
 pub use limits::{Limit, LimitLoads, LimitedBy, Limits, limits, limits_with};
 pub use planar::{Contact, ContactLaw, Grade, PlanarProblem, PlanarSolution, PointLoad};
 pub use wheel::{RollingBody, Shape, WheelSolution, roll};
-pub use wheel_loads::{LoadLaw, WheelLoads, wheel_loads};
+pub use wheel_loads::{LoadLaw, WheelLoadCase, WheelLoads, wheel_loads};
 
 /// Why a quasi-static problem could not be solved.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
