@@ -14,8 +14,8 @@ use anyhow::Result;
 use clap::Args;
 use serde::Serialize;
 use vdyn::statics::{
-    AxleLoadCase, Contact, ContactLaw, FrictionBlock, Grade, PlanarProblem, RollingBody, WheelLoadCase,
-    axle_loads, limits, pull_block, roll, wheel_loads,
+    AxleLoadCase, Contact, ContactLaw, FrictionBlock, Grade, LimitCase, PlanarProblem, RollingBody,
+    WheelLoadCase, axle_loads, limits, pull_block, roll, wheel_loads,
 };
 
 /// The worked solution of a planar problem.
@@ -240,7 +240,7 @@ pub fn all(g: f64) -> Result<Vec<Example>> {
 
     // 3. The 1-DOF reduction: RWD at the friction limit.
     let mu = 0.8;
-    let lim = limits(m, g, b, c, h, mu, Grade::level())?;
+    let lim = limits(&LimitCase::level(m, g, b, c, h, mu))?;
     let rwd = lim.at_limits.max_accel_rwd;
     let book = (c - mu * h) / (l - mu * h) * w;
     out.push(Example {
@@ -310,8 +310,10 @@ pub fn all(g: f64) -> Result<Vec<Example>> {
 
     // 5. Tipping at 0.510 g.
     let inch = 0.0254;
-    let lim =
-        limits(1000.0, g, 25.0 * inch, 40.0 * inch, 36.0 * inch, 1.0, Grade::exact(-10f64.to_radians()))?;
+    let lim = limits(
+        &LimitCase::level(1000.0, g, 25.0 * inch, 40.0 * inch, 36.0 * inch, 1.0)
+            .on_grade(Grade::exact(-10f64.to_radians())),
+    )?;
     let tip = lim.tip_decel_g.unwrap_or(f64::NAN);
     out.push(Example {
         id: "tipping-0.510g",
@@ -504,7 +506,7 @@ pub fn all(g: f64) -> Result<Vec<Example>> {
 
     // 11. Maximum acceleration reactions.
     let mu = 0.9;
-    let lim = limits(m, g, b, c, h, mu, Grade::level())?;
+    let lim = limits(&LimitCase::level(m, g, b, c, h, mu))?;
     let rwd = lim.at_limits.max_accel_rwd;
     let nr = b / (l - mu * h) * w;
     out.push(Example {
@@ -540,7 +542,7 @@ pub fn all(g: f64) -> Result<Vec<Example>> {
 
     // 12. The mower.
     let (mm, mb, mc, mh, mk) = (50.0, 0.6, 0.25, 0.3, 0.5);
-    let lim = limits(mm, g, mb, mc, mh, mk, Grade::level())?;
+    let lim = limits(&LimitCase::level(mm, g, mb, mc, mh, mk))?;
     let a = lim.at_limits.max_accel_rwd.accel_mps2;
     let book = mk * g * mb / (mb + mc - mk * mh);
     out.push(Example {

@@ -5,7 +5,9 @@ use crate::args::{Angle, Force, GravityArg, Length, Q, Ratio, VehicleArgs, dim, 
 use crate::output::{Table, fmt_num};
 use anyhow::{Result, bail};
 use clap::Args;
-use vdyn::statics::{Contact, ContactLaw, Grade, Limit, LimitLoads, LimitedBy, PlanarProblem, limits_with};
+use vdyn::statics::{
+    Contact, ContactLaw, Grade, Limit, LimitCase, LimitLoads, LimitedBy, PlanarProblem, limits,
+};
 
 /// The long `--help` text (set on the subcommand in `main`, where clap reads it).
 pub const LONG_ABOUT: &str = "Maximum acceleration (rear-, front-, all-wheel drive) and deceleration \
@@ -140,9 +142,9 @@ pub fn run(a: &LimitsArgs) -> Result<()> {
         hitch_behind_rear: len("--hitch-behind-rear", &a.hitch_behind_rear, hitch_z != 0.0)?,
         rolling_resistance,
     };
-    let plain = extra == LimitLoads::default();
-    let r = limits_with(mass, g, b, c, h, mu, grade, &extra)?;
+    let r = limits(&LimitCase { grade, loads: extra, ..LimitCase::level(mass, g, b, c, h, mu) })?;
     let d = &r.at_limits;
+    let plain = r.external_loads.is_none();
     let cases: Vec<(&str, &str, Option<&Limit>, ContactLaw, ContactLaw)> = {
         use ContactLaw::{FreeRolling as T, LiftedOff as O};
         let f = extra.free_law();
@@ -303,16 +305,5 @@ pub fn run(a: &LimitsArgs) -> Result<()> {
         );
     }
     t.warnings(&warnings);
-    let out = LimitsOut { limits: &r, external_loads: (!plain).then_some(extra) };
-    emit(a.json, &out, explain.as_ref(), t.render(), &warnings)
-}
-
-/// The JSON of `vdyn limits`: the limits, and the drag, hitch loads and rolling resistance used
-/// (SI) when any was given.
-#[derive(serde::Serialize)]
-struct LimitsOut<'a> {
-    #[serde(flatten)]
-    limits: &'a vdyn::statics::Limits,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    external_loads: Option<LimitLoads>,
+    emit(a.json, &r, explain.as_ref(), t.render(), &warnings)
 }

@@ -8,7 +8,8 @@ use pyo3::sync::PyOnceLock;
 use pyo3::types::PyString;
 use vdyn::UnitContext;
 use vdyn::statics::{
-    AxleLoadCase, Grade, StaticsError, WheelLoadCase, axle_loads, limits as limits_of, wheel_loads,
+    AxleLoadCase, Grade, LimitCase, LimitLoads, StaticsError, WheelLoadCase, axle_loads, limits as limits_of,
+    wheel_loads,
 };
 use vdyn::units::{Dimension, parse_quantity};
 
@@ -347,11 +348,17 @@ fn wheels_error(w: &Bound<'_, PyAny>) -> PyErr {
 /// `max_decel_all_brakes_g` (rearward), `tip_decel_g` (the rear axle unloads),
 /// `tip_accel_g` (the front axle unloads), `tips_at_rest`, and `at_limits` with each limit's
 /// `value_g`, `accel_mps2`, `front_axle_n`, `rear_axle_n` and `limited_by` (`traction` or
-/// `tipping`).
+/// `tipping`). Drag, hitch loads and rolling resistance as `vdyn limits` takes them: `drag` D_A
+/// (+ rearward) at `drag_height`, `hitch_x`, `hitch_z`, `hitch_height`, `hitch_behind_rear` as
+/// for `loads`, `rolling_resistance` f_r on the free-rolling axles, or `speed` V for the
+/// vehicle's [road_load] drag ½ ρ C_D A V² and f_r at V; with any of them `external_loads` gives
+/// the values used (SI).
 #[pyfunction]
 #[pyo3(signature = (
     vehicle = None, *, mu, mass = None, cg_height = None, cg_to_front_axle = None,
-    cg_to_rear_axle = None, grade = None, small_angle = false, gravity = None
+    cg_to_rear_axle = None, grade = None, small_angle = false, drag = None, drag_height = None,
+    hitch_x = None, hitch_z = None, hitch_height = None, hitch_behind_rear = None,
+    rolling_resistance = None, speed = None, gravity = None
 ))]
 #[allow(clippy::too_many_arguments, reason = "the keyword arguments of vdyn limits' options")]
 pub fn limits<'py>(
@@ -364,6 +371,14 @@ pub fn limits<'py>(
     cg_to_rear_axle: Option<&Bound<'py, PyAny>>,
     grade: Option<&Bound<'py, PyAny>>,
     small_angle: bool,
+    drag: Option<&Bound<'py, PyAny>>,
+    drag_height: Option<&Bound<'py, PyAny>>,
+    hitch_x: Option<&Bound<'py, PyAny>>,
+    hitch_z: Option<&Bound<'py, PyAny>>,
+    hitch_height: Option<&Bound<'py, PyAny>>,
+    hitch_behind_rear: Option<&Bound<'py, PyAny>>,
+    rolling_resistance: Option<&Bound<'py, PyAny>>,
+    speed: Option<&Bound<'py, PyAny>>,
     gravity: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let units = gravity_units(gravity)?;
@@ -380,8 +395,69 @@ pub fn limits<'py>(
         return Err(errors::input_error(format!("mu: {mu} must be ≥ 0")));
     }
     let grade = grade_of(grade, small_angle, &units)?;
-    let r = limits_of(m, units.gravity, v.cg_to_front_axle, v.cg_to_rear_axle, h, mu, grade)
-        .map_err(|e| from_statics("limits", e))?;
+    let given = |v: Option<&Bound<'py, PyAny>>| v.is_some_and(|v| !v.is_none());
+    if given(speed) && given(drag) {
+        return Err(errors::input_error(
+            "speed: give speed= (the drag from the vehicle's [road_load]) or drag=, not both".to_string(),
+        ));
+    }
+    // At a speed, the drag D_A = ½ ρ C_D A V² and f_r at V from the vehicle's [road_load].
+    let road = match optional(speed, Dimension::Velocity, "speed", &units)? {
+        None => None,
+        Some(sp) if sp < 0.0 => {
+            return Err(errors::input_error(format!("speed: {sp} m/s must be ≥ 0 (a road speed)")));
+        }
+        Some(sp) => {
+            let spec = v.vehicle.as_ref().and_then(|veh| veh.road_load.as_ref()).ok_or_else(|| {
+                errors::input_error(format!(
+                    "speed: vehicle `{}` has no [road_load] section (drag_coefficient, frontal_area); give drag= instead",
+                    v.name
+                ))
+            })?;
+            let rl =
+                spec.build().map_err(|e| errors::input_error(format!("speed: vehicle `{}`: {e}", v.name)))?;
+            Some((rl.drag(sp), rl.rolling.coefficient(sp)))
+        }
+    };
+    let force = |value, what| optional(value, Dimension::Force, what, &units).map(|f| f.unwrap_or(0.0));
+    let drag = match road {
+        Some((d, _)) => d,
+        None => force(drag, "drag")?,
+    };
+    let (hitch_x, hitch_z) = (force(hitch_x, "hitch_x")?, force(hitch_z, "hitch_z")?);
+    let length = |value: Option<&Bound<'py, PyAny>>, what: &str, needed: bool| -> PyResult<f64> {
+        match optional(value, Dimension::Length, what, &units)? {
+            Some(l) => Ok(l),
+            None if needed => {
+                Err(errors::input_error(format!("{what}: required when the load it locates is non-zero")))
+            }
+            None => Ok(0.0),
+        }
+    };
+    let rolling_resistance =
+        match (optional(rolling_resistance, Dimension::Dimensionless, "rolling_resistance", &units)?, road) {
+            (Some(f), _) if f < 0.0 => {
+                return Err(errors::input_error(format!("rolling_resistance: {f} must be ≥ 0")));
+            }
+            (Some(f), _) => f,
+            (None, Some((_, f))) => f,
+            (None, None) => 0.0,
+        };
+    let loads = LimitLoads {
+        drag,
+        drag_height: length(drag_height, "drag_height", drag != 0.0)?,
+        hitch_x,
+        hitch_z,
+        hitch_height: length(hitch_height, "hitch_height", hitch_x != 0.0)?,
+        hitch_behind_rear: length(hitch_behind_rear, "hitch_behind_rear", hitch_z != 0.0)?,
+        rolling_resistance,
+    };
+    let case = LimitCase {
+        grade,
+        loads,
+        ..LimitCase::level(m, units.gravity, v.cg_to_front_axle, v.cg_to_rear_axle, h, mu)
+    };
+    let r = limits_of(&case).map_err(|e| from_statics("limits", e))?;
     result(py, &r, "limits")
 }
 

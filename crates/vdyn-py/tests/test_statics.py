@@ -134,6 +134,28 @@ def test_limits_match_gillespie_closed_forms():
     assert up.tip_decel_g == pytest.approx((b * math.cos(theta) + h * math.sin(theta)) / h, rel=1e-12)
 
 
+def test_limits_with_drag_and_rolling_resistance_match_the_closed_forms():
+    # Level ground, drag D at h_a, f_r on the free axle. Moments about the rear contact:
+    # W_f L = W c − M a h − D h_a = K − M a h. RWD at μ: M a = μ (W − W_f) − f_r W_f − D, so
+    # M a [1 − (μ + f_r) h/L] = μ W − (μ + f_r) K/L − D. All brakes: M a = −μ W − D.
+    m, b, c, h, mu, d, ha, fr = 1200.0, 1.1, 1.4, 0.5, 0.8, 500.0, 0.6, 0.015
+    w, l = m * G, b + c
+    r = vdyn.limits(mass=m, cg_to_front_axle=b, cg_to_rear_axle=c, cg_height=h, mu=mu, drag=d, drag_height=ha,
+                    rolling_resistance=fr)
+    k = w * c - d * ha
+    rwd = (mu * w - (mu + fr) * k / l - d) / (m * (1 - (mu + fr) * h / l))
+    assert r.at_limits.max_accel_rwd.accel_mps2 == pytest.approx(rwd, rel=1e-12)
+    assert r.max_decel_all_brakes_g == pytest.approx(mu + d / w, rel=1e-12)
+    assert r.external_loads.drag == d and r.external_loads.rolling_resistance == fr
+    assert "external_loads" not in vdyn.limits(mass=m, cg_to_front_axle=b, cg_to_rear_axle=c, cg_height=h, mu=mu)
+    with pytest.raises(vdyn.InputError, match=r"^drag_height: required"):
+        vdyn.limits("bmw-320i", mu=0.9, drag=100)
+    with pytest.raises(vdyn.InputError, match=r"^speed: give speed="):
+        vdyn.limits("mazda-mx5-nd", mu=0.9, drag=100, speed=30)
+    with pytest.raises(vdyn.InputError, match=r"^speed: vehicle `bmw-320i` has no \[road_load\]"):
+        vdyn.limits("bmw-320i", mu=0.9, speed=30)
+
+
 @pytest.mark.parametrize(
     "kwargs, flags",
     [
@@ -143,6 +165,17 @@ def test_limits_match_gillespie_closed_forms():
             dict(mass="1 t", cg_to_front_axle=1, cg_to_rear_axle=1, cg_height="150 cm", mu=1.2, grade=0.1, small_angle=True),
             ["--mass", "1t", "--cg-to-front", "1", "--cg-to-rear", "1", "--cg-height", "150cm", "--mu", "1.2",
              "--grade", "0.1", "--small-angle"],
+        ),
+        (
+            dict(vehicle="vw-vanagon", mu=0.8, drag="600 N", drag_height=1.0, hitch_x=1500, hitch_z=400,
+                 hitch_height=0.5, hitch_behind_rear="90 cm", rolling_resistance=0.012),
+            ["--vehicle", "vw-vanagon", "--mu", "0.8", "--drag", "600N", "--drag-height", "1.0", "--hitch-x", "1500",
+             "--hitch-z", "400", "--hitch-height", "0.5", "--hitch-behind-rear", "90cm", "--rolling-resistance",
+             "0.012"],
+        ),
+        (
+            dict(vehicle="mazda-mx5-nd", mu=0.9, speed="120 km/h", drag_height="50 cm"),
+            ["--vehicle", "mazda-mx5-nd", "--mu", "0.9", "--speed", "120km/h", "--drag-height", "50cm"],
         ),
     ],
 )

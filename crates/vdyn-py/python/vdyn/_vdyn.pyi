@@ -252,6 +252,14 @@ def limits(
     cg_to_rear_axle: Optional[Quantity] = None,
     grade: Optional[Quantity] = None,
     small_angle: bool = False,
+    drag: Optional[Quantity] = None,
+    drag_height: Optional[Quantity] = None,
+    hitch_x: Optional[Quantity] = None,
+    hitch_z: Optional[Quantity] = None,
+    hitch_height: Optional[Quantity] = None,
+    hitch_behind_rear: Optional[Quantity] = None,
+    rolling_resistance: Optional[Quantity] = None,
+    speed: Optional[Quantity] = None,
     gravity: Optional[Quantity] = None,
 ) -> Result:
     """Friction and tipping limits (Gillespie §2), as ``vdyn limits --json``, in g:
@@ -260,7 +268,10 @@ def limits(
     (rearward), ``tip_decel_g`` (rear axle unloads, b/h on level ground), ``tip_accel_g``
     (front axle unloads, c/h), ``tips_at_rest``, and ``at_limits`` (``value_g``,
     ``accel_mps2``, ``front_axle_n``, ``rear_axle_n``, ``limited_by``: ``traction`` or
-    ``tipping``). ``grade`` uphill positive, the vehicle facing up the slope."""
+    ``tipping``). ``grade`` uphill positive, the vehicle facing up the slope. ``drag`` D_A [N]
+    (+ rearward) at ``drag_height``, hitch loads as for ``loads``, ``rolling_resistance`` f_r on
+    the free-rolling axles, or ``speed`` V [m/s, ``"120 km/h"``] for the vehicle's [road_load]
+    drag ½ ρ C_D A V² and f_r at V; with any of them ``external_loads`` holds the values used."""
 
 def wheel(
     *,

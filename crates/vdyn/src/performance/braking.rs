@@ -335,7 +335,7 @@ pub fn stopping_distance(
 mod tests {
     use super::super::RollingResistance;
     use super::*;
-    use crate::statics::{Grade, limits};
+    use crate::statics::{Grade, LimitCase, limits};
     use proptest::prelude::*;
 
     fn chassis(b: f64, c: f64, h: f64) -> Chassis {
@@ -349,7 +349,7 @@ mod tests {
         fn special_cases_are_the_lecture_limits(b in 0.5..2.0f64, c in 0.6..2.0f64, h in 0.3..0.9f64,
                                                 mu in 0.05..1.2f64, theta in -0.2..0.2f64) {
             let ch = chassis(b, c, h);
-            let lim = limits(1400.0, 9.81, b, c, h, mu, Grade::exact(theta)).unwrap();
+            let lim = limits(&LimitCase::level(1400.0, 9.81, b, c, h, mu).on_grade(Grade::exact(theta))).unwrap();
             let front = lockup(&ch, &Brakes::new(1.0, None, None, false).unwrap(), mu, theta, 0.0).unwrap();
             prop_assert!((front.decel_g - lim.max_decel_front_brakes_g).abs() < 1e-9, "{} {}", front.decel_g, lim.max_decel_front_brakes_g);
             let rear = lockup(&ch, &Brakes::new(0.0, None, None, false).unwrap(), mu, theta, 0.0).unwrap();

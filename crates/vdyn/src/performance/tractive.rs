@@ -309,7 +309,7 @@ pub fn power_needed(car: &Car, speeds: &[f64], theta: f64) -> Vec<PowerNeeded> {
 mod tests {
     use super::super::test_car::car;
     use super::*;
-    use crate::statics::{Grade, limits};
+    use crate::statics::{Grade, LimitCase, limits};
     use proptest::prelude::*;
 
     proptest! {
@@ -319,7 +319,7 @@ mod tests {
         fn agrees_with_statics_limits(b in 0.6..2.0f64, c in 0.6..2.0f64, h in 0.2..0.9f64,
                                       mu in 0.05..1.3f64, theta in -0.25..0.25f64) {
             let ch = Chassis { mass: 1300.0, gravity: 9.81, cg_to_front_axle: b, cg_to_rear_axle: c, cg_height: h };
-            let lim = limits(1300.0, 9.81, b, c, h, mu, Grade::exact(theta)).unwrap();
+            let lim = limits(&LimitCase::level(1300.0, 9.81, b, c, h, mu).on_grade(Grade::exact(theta))).unwrap();
             let w = ch.weight();
             for (drive, want) in [
                 (DriveLayout::Rwd, lim.max_accel_rwd_g),

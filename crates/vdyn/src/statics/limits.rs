@@ -26,7 +26,7 @@
 //! tipping backward (front unloads): a/g = (c cos θ − h sin θ)/h
 //! ```
 //!
-//! External loads and rolling resistance ([`limits_with`]) enter the same equations, as in
+//! External loads and rolling resistance ([`LimitCase::loads`]) enter the same equations, as in
 //! `loads` (Gillespie eqs. 2-2, 2-3): aerodynamic drag D_A [N] at height h_a, a hitch load R_hx
 //! (+ rearward) at height h_h and R_hz (+ downward) d_h behind the rear axle, and a rolling
 //! resistance coefficient f_r acting on every free-rolling (neither driven nor braked) axle as
@@ -92,6 +92,10 @@ pub struct Limits {
     pub tips_at_rest: bool,
     /// Each limit with its axle loads, keyed as the top-level values.
     pub at_limits: LimitDetails,
+    /// The drag, hitch loads and rolling resistance used, when any is non-zero (absent from the
+    /// JSON otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub external_loads: Option<LimitLoads>,
 }
 
 /// Each limit with its axle loads.
@@ -115,7 +119,7 @@ pub struct LimitDetails {
     pub tip_accel: Option<Limit>,
 }
 
-/// Drag, hitch loads and rolling resistance for [`limits_with`] (SI; the signs of `loads`).
+/// Drag, hitch loads and rolling resistance of a [`LimitCase`] (SI; the signs of `loads`).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
 pub struct LimitLoads {
     /// Aerodynamic drag D_A [N] (+ rearward).
@@ -199,33 +203,97 @@ fn limit(s: &PlanarSolution, gravity: f64, decel: bool, by: LimitedBy) -> Limit 
     }
 }
 
-/// Computes every limit for friction coefficient `mu` on `grade`.
-///
-/// `b` front axle to CG, `c` CG to rear axle, `h` CG height [m].
-pub fn limits(
-    mass: f64,
-    gravity: f64,
-    b: f64,
-    c: f64,
-    h: f64,
-    mu: f64,
-    grade: Grade,
-) -> Result<Limits, StaticsError> {
-    limits_with(mass, gravity, b, c, h, mu, grade, &LimitLoads::default())
+/// The vehicle, surface and external loads of a limits analysis (SI; the signs of `loads`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LimitCase {
+    /// Mass M [kg].
+    pub mass: f64,
+    /// Gravity constant g [m/s²].
+    pub gravity: f64,
+    /// Front axle to CG, b [m].
+    pub cg_to_front_axle: f64,
+    /// CG to rear axle, c [m].
+    pub cg_to_rear_axle: f64,
+    /// CG height h [m].
+    pub cg_height: f64,
+    /// Tyre–road friction coefficient μ [-].
+    pub mu: f64,
+    /// Grade (uphill +).
+    pub grade: Grade,
+    /// Drag, hitch loads and rolling resistance (none by default).
+    pub loads: LimitLoads,
 }
 
-/// [`limits`] with drag, hitch loads and rolling resistance (see the module's notes).
-#[allow(clippy::too_many_arguments, reason = "the vehicle, surface and loads of `limits`")]
-pub fn limits_with(
-    mass: f64,
-    gravity: f64,
-    b: f64,
-    c: f64,
-    h: f64,
-    mu: f64,
-    grade: Grade,
-    extra: &LimitLoads,
-) -> Result<Limits, StaticsError> {
+impl LimitCase {
+    /// A vehicle on level ground with friction coefficient `mu` and no external loads.
+    pub fn level(
+        mass: f64,
+        gravity: f64,
+        cg_to_front_axle: f64,
+        cg_to_rear_axle: f64,
+        cg_height: f64,
+        mu: f64,
+    ) -> Self {
+        LimitCase {
+            mass,
+            gravity,
+            cg_to_front_axle,
+            cg_to_rear_axle,
+            cg_height,
+            mu,
+            grade: Grade::level(),
+            loads: LimitLoads::default(),
+        }
+    }
+
+    /// The same case on `grade`.
+    #[must_use]
+    pub fn on_grade(self, grade: Grade) -> Self {
+        LimitCase { grade, ..self }
+    }
+
+    /// Wheelbase L = b + c [m].
+    pub fn wheelbase(&self) -> f64 {
+        self.cg_to_front_axle + self.cg_to_rear_axle
+    }
+}
+
+/// Computes every limit of a case (see the module docs for the laws and closed forms).
+///
+/// ```
+/// use vdyn::statics::{Grade, LimitCase, LimitLoads, limits};
+///
+/// // 1500 kg, b = 1.2 m, c = 1.5 m, h = 0.55 m on μ = 0.8.
+/// let case = LimitCase::level(1500.0, 9.81, 1.2, 1.5, 0.55, 0.8);
+/// let r = limits(&case)?;
+/// // Front-wheel drive: a/g = μ c / (L + μ h) (Gillespie §2); tipping back at c/h.
+/// assert!((r.max_accel_fwd_g - 0.8 * 1.5 / (2.7 + 0.8 * 0.55)).abs() < 1e-12);
+/// assert!((r.tip_accel_g.unwrap() - 1.5 / 0.55).abs() < 1e-12);
+/// // All brakes up a 10 % grade against 400 N of drag at 0.6 m: d/g = μ cos θ + sin θ + D/W.
+/// let theta = 0.1f64.atan();
+/// let loads = LimitLoads { drag: 400.0, drag_height: 0.6, ..LimitLoads::default() };
+/// let r = limits(&LimitCase { loads, ..case.on_grade(Grade::exact(theta)) })?;
+/// let want = 0.8 * theta.cos() + theta.sin() + 400.0 / (1500.0 * 9.81);
+/// assert!((r.max_decel_all_brakes_g - want).abs() < 1e-12);
+/// # Ok::<(), vdyn::statics::StaticsError>(())
+/// ```
+///
+/// # Errors
+///
+/// [`StaticsError::Invalid`] for a negative μ, rolling resistance, b or c, a wheelbase that is
+/// not positive, or drag and hitch values that are not finite; [`StaticsError::Singular`] when a
+/// friction limit falls on the tipping singularity with the CG on the ground.
+pub fn limits(case: &LimitCase) -> Result<Limits, StaticsError> {
+    let LimitCase {
+        mass,
+        gravity,
+        cg_to_front_axle: b,
+        cg_to_rear_axle: c,
+        cg_height: h,
+        mu,
+        grade,
+        loads: ref extra,
+    } = *case;
     super::non_negative("mu", mu)?;
     super::non_negative("rolling_resistance", extra.rolling_resistance)?;
     for (name, v) in [
@@ -298,6 +366,7 @@ pub fn limits_with(
         tips_at_rest: d.tip_accel.is_some_and(|l| l.value_g < 0.0)
             || d.tip_decel.is_some_and(|l| l.value_g < 0.0),
         at_limits: d,
+        external_loads: (*extra != LimitLoads::default()).then_some(*extra),
     })
 }
 
@@ -310,7 +379,7 @@ mod tests {
         #[test]
         fn closed_forms_on_level_ground(b in 0.5..2.5f64, c in 0.5..2.5f64, h in 0.2..0.8f64, mu in 0.05..1.2f64) {
             let l = b + c;
-            let r = limits(1200.0, 9.81, b, c, h, mu, Grade::level()).unwrap();
+            let r = limits(&LimitCase::level(1200.0, 9.81, b, c, h, mu)).unwrap();
             let tipd = b / h;
             let tipa = c / h;
             prop_assert!((r.tip_decel_g.unwrap() - tipd).abs() < 1e-9);
@@ -328,7 +397,7 @@ mod tests {
 
         #[test]
         fn all_wheel_on_a_grade(theta in -0.3..0.3f64, mu in 0.1..1.0f64) {
-            let r = limits(1000.0, 9.81, 1.2, 1.4, 0.5, mu, Grade::exact(theta)).unwrap();
+            let r = limits(&LimitCase::level(1000.0, 9.81, 1.2, 1.4, 0.5, mu).on_grade(Grade::exact(theta))).unwrap();
             let want = (mu * theta.cos() - theta.sin()).min(r.tip_accel_g.unwrap());
             prop_assert!((r.max_accel_awd_g - want).abs() < 1e-9);
         }
@@ -337,7 +406,7 @@ mod tests {
     proptest! {
         #[test]
         fn closed_forms_on_a_grade(b in 0.8..2.0f64, c in 0.8..2.0f64, h in 0.3..0.7f64, mu in 0.1..0.9f64, th in -0.2..0.2f64) {
-            let r = limits(900.0, 9.81, b, c, h, mu, Grade::exact(th)).unwrap();
+            let r = limits(&LimitCase::level(900.0, 9.81, b, c, h, mu).on_grade(Grade::exact(th))).unwrap();
             let (s, cs, l) = (th.sin(), th.cos(), b + c);
             let tipa = (c * cs - h * s) / h;
             let tipd = (b * cs + h * s) / h;
@@ -364,7 +433,7 @@ mod tests {
             let (m, g, b, c, h) = (1500.0, 9.81, 1.2, 1.5, 0.55);
             let (w, l) = (m * g, b + c);
             let x = LimitLoads { drag: d, drag_height: ha, hitch_x: rx, hitch_z: rz, hitch_height: hh, hitch_behind_rear: dh, rolling_resistance: fr };
-            let r = limits_with(m, g, b, c, h, mu, Grade::level(), &x).unwrap();
+            let r = limits(&LimitCase { loads: x, ..LimitCase::level(m, g, b, c, h, mu) }).unwrap();
             // W_f = (K − M a h)/L with K = W c − D h_a − R_hx h_h − R_hz d_h.
             let k = w * c - d * ha - rx * hh - rz * dh;
             let total = w + rz;
@@ -396,9 +465,15 @@ mod tests {
     #[test]
     fn a_grade_steeper_than_the_tip_angle_tips_at_rest() {
         // Tips backward at rest once tan θ > c/h.
-        let r = limits(1000.0, 9.81, 1.0, 1.0, 1.0, 0.8, Grade::exact(0.99f64.atan())).unwrap();
+        let r = limits(
+            &LimitCase::level(1000.0, 9.81, 1.0, 1.0, 1.0, 0.8).on_grade(Grade::exact(0.99f64.atan())),
+        )
+        .unwrap();
         assert!(!r.tips_at_rest);
-        let r = limits(1000.0, 9.81, 1.0, 1.0, 1.0, 0.8, Grade::exact(1.01f64.atan())).unwrap();
+        let r = limits(
+            &LimitCase::level(1000.0, 9.81, 1.0, 1.0, 1.0, 0.8).on_grade(Grade::exact(1.01f64.atan())),
+        )
+        .unwrap();
         assert!(r.tips_at_rest);
     }
 
@@ -406,13 +481,8 @@ mod tests {
     fn lecture_tipping_example_0_510_g() {
         let inch = 0.0254;
         let r = limits(
-            1000.0,
-            9.81,
-            25.0 * inch,
-            40.0 * inch,
-            36.0 * inch,
-            0.8,
-            Grade::exact(-10f64.to_radians()),
+            &LimitCase::level(1000.0, 9.81, 25.0 * inch, 40.0 * inch, 36.0 * inch, 0.8)
+                .on_grade(Grade::exact(-10f64.to_radians())),
         )
         .unwrap();
         let want = (25.0 * 10f64.to_radians().cos() - 36.0 * 10f64.to_radians().sin()) / 36.0;
@@ -423,12 +493,12 @@ mod tests {
     #[test]
     fn braking_beyond_tipping_is_capped_and_says_so() {
         // b/h = 0.5 < μ = 0.9: all-wheel braking would tip first.
-        let r = limits(1000.0, 9.81, 0.5, 2.0, 1.0, 0.9, Grade::level()).unwrap();
+        let r = limits(&LimitCase::level(1000.0, 9.81, 0.5, 2.0, 1.0, 0.9)).unwrap();
         assert_eq!(r.at_limits.max_decel_all_brakes.limited_by, LimitedBy::Tipping);
         assert!((r.max_decel_all_brakes_g - 0.5).abs() < 1e-12);
         assert_eq!(r.at_limits.max_decel_all_brakes.rear_axle_n, 0.0);
         // Exactly at the threshold μ = b/h: traction, with the rear axle just unloaded.
-        let r = limits(1000.0, 9.81, 0.5, 2.0, 1.0, 0.5, Grade::level()).unwrap();
+        let r = limits(&LimitCase::level(1000.0, 9.81, 0.5, 2.0, 1.0, 0.5)).unwrap();
         assert_eq!(r.at_limits.max_decel_all_brakes.limited_by, LimitedBy::Traction);
         assert_eq!(r.at_limits.max_decel_all_brakes.rear_axle_n, 0.0);
     }

@@ -19,7 +19,7 @@
 //! pushes up; a tangential contact force F is positive forward (+x).
 //!
 //! ```
-//! use vdyn::statics::{AxleLoadCase, Grade, axle_loads, limits};
+//! use vdyn::statics::{AxleLoadCase, LimitCase, axle_loads, limits};
 //!
 //! // 1500 kg, front axle 1.2 m ahead of the CG, rear axle 1.5 m behind, CG 0.55 m high.
 //! let mut case = AxleLoadCase::at_rest(1500.0, 9.81, 1.2, 1.5, 0.55);
@@ -29,7 +29,7 @@
 //! assert!((r.front_axle_n.unwrap() - w * (1.5 + 0.5 * 0.55) / 2.7).abs() < 1e-9);
 //!
 //! // Rear-wheel drive on μ = 0.8: a/g = μ b / (L − μ h) (Gillespie §2).
-//! let l = limits(1500.0, 9.81, 1.2, 1.5, 0.55, 0.8, Grade::level())?;
+//! let l = limits(&LimitCase::level(1500.0, 9.81, 1.2, 1.5, 0.55, 0.8))?;
 //! assert!((l.max_accel_rwd_g - 0.8 * 1.2 / (2.7 - 0.8 * 0.55)).abs() < 1e-12);
 //! # Ok::<(), vdyn::statics::StaticsError>(())
 //! ```
@@ -49,7 +49,7 @@ pub mod wheel_loads;
 
 pub use axle_loads::{AxleLoadCase, AxleLoads, axle_loads};
 pub use friction::{BlockState, FrictionBlock, FrictionResult, SlideDirection, pull_block};
-pub use limits::{Limit, LimitLoads, LimitedBy, Limits, limits, limits_with};
+pub use limits::{Limit, LimitCase, LimitLoads, LimitedBy, Limits, limits};
 pub use planar::{Contact, ContactLaw, Grade, PlanarProblem, PlanarSolution, PointLoad};
 pub use wheel::{RollingBody, Shape, WheelSolution, roll};
 pub use wheel_loads::{LoadLaw, WheelLoadCase, WheelLoads, wheel_loads};
