@@ -8,7 +8,7 @@ use anyhow::{Result, anyhow, bail};
 use clap::Args;
 use serde::Serialize;
 use vdyn::frames::Convention;
-use vdyn::kinematics::steering::{ackermann_turn, steady_trailer};
+use vdyn::kinematics::steering::{TurnCase, ackermann_turn, steady_trailer};
 
 /// The long help of `vdyn steering` (set on the subcommand in `main.rs`, where the variant's
 /// doc comment would otherwise replace it).
@@ -134,7 +134,8 @@ pub fn run(a: &SteeringArgs) -> Result<()> {
             a.rear_steer_ratio.text()
         );
     }
-    let turn = ackermann_turn(convention, wheelbase, track, radius, k).map_err(|e| anyhow!("{e}"))?;
+    let case = TurnCase { convention, wheelbase, track, radius, rear_steer_ratio: k };
+    let turn = ackermann_turn(&case).map_err(|e| anyhow!("{e}"))?;
     let mut warnings = Vec::new();
     let trailer = match &a.trailer_length {
         None => None,

@@ -102,15 +102,48 @@ fn bicycle_front_angle(k: f64, c: f64) -> f64 {
     0.5 * (lo + hi)
 }
 
-/// The steady-turn geometry for a signed turn radius R [m], wheelbase L and track t [m], and a
-/// rear steer ratio k (0 for front steer only).
-pub fn ackermann_turn(
-    convention: Convention,
-    wheelbase: f64,
-    track: f64,
-    radius: f64,
-    rear_steer_ratio: f64,
-) -> Result<TurnGeometry, KinematicsError> {
+/// The inputs of a steady low-speed turn (SI; the signs of the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct TurnCase {
+    /// The axes of the angles and positions.
+    pub convention: Convention,
+    /// Wheelbase L [m] (> 0).
+    pub wheelbase: f64,
+    /// Track t [m] (> 0), the same front and rear.
+    pub track: f64,
+    /// Signed turn radius R [m] from the centreline (|R| > t/2; R > 0 on the +y side).
+    pub radius: f64,
+    /// Rear steer ratio k = δ_r/δ_f (< 1; 0 for front steer only, < 0 opposite phase).
+    pub rear_steer_ratio: f64,
+}
+
+impl TurnCase {
+    /// A front-steer turn (k = 0).
+    pub fn front_steer(convention: Convention, wheelbase: f64, track: f64, radius: f64) -> Self {
+        TurnCase { convention, wheelbase, track, radius, rear_steer_ratio: 0.0 }
+    }
+}
+
+/// The steady-turn geometry of a case (see the module docs for the equations).
+///
+/// ```
+/// use vdyn::Convention;
+/// use vdyn::kinematics::steering::{TurnCase, ackermann_turn};
+///
+/// // L = 2.7 m, t = 1.5 m, a 12 m right turn (SAE): cot δ_o − cot δ_i = t/L (Ackermann).
+/// let g = ackermann_turn(&TurnCase::front_steer(Convention::Sae, 2.7, 1.5, 12.0))?;
+/// let cot = |a: f64| 1.0 / a.tan();
+/// assert!((cot(g.outer_front_steer) - cot(g.inner_front_steer) - 1.5 / 2.7).abs() < 1e-12);
+/// assert!((g.inner_front_steer - (2.7f64 / (12.0 - 0.75)).atan()).abs() < 1e-12);
+/// # Ok::<(), vdyn::kinematics::KinematicsError>(())
+/// ```
+///
+/// # Errors
+///
+/// [`KinematicsError`] for a wheelbase or track that is not positive, a radius within the half
+/// track, or a rear steer ratio of 1 or more (or not finite).
+pub fn ackermann_turn(case: &TurnCase) -> Result<TurnGeometry, KinematicsError> {
+    let TurnCase { convention, wheelbase, track, radius, rear_steer_ratio } = *case;
     super::positive("wheelbase", wheelbase)?;
     super::positive("track", track)?;
     if !radius.is_finite() || radius.abs() <= track / 2.0 {
@@ -237,7 +270,7 @@ mod tests {
     #[test]
     fn ackermann_condition_holds_for_front_steer() {
         for (r, conv) in [(12.0, Convention::Sae), (-7.5, Convention::Sae), (30.0, Convention::Iso)] {
-            let g = ackermann_turn(conv, 2.7, 1.5, r, 0.0).unwrap();
+            let g = ackermann_turn(&TurnCase::front_steer(conv, 2.7, 1.5, r)).unwrap();
             let lhs = 1.0 / g.outer_front_steer.tan() - 1.0 / g.inner_front_steer.tan();
             assert!((lhs - 1.5 / 2.7).abs() < TOL, "{lhs}");
             assert!((g.front_steer - (2.7 / r).atan()).abs() < TOL);
@@ -255,14 +288,20 @@ mod tests {
     #[test]
     fn impossible_turns_are_refused() {
         assert!(matches!(
-            ackermann_turn(Convention::Sae, 2.7, 1.5, 0.5, 0.0),
+            ackermann_turn(&TurnCase::front_steer(Convention::Sae, 2.7, 1.5, 0.5)),
             Err(KinematicsError::RadiusInsideTrack { .. })
         ));
         assert!(matches!(
-            ackermann_turn(Convention::Sae, 2.7, 1.5, 10.0, 1.0),
+            ackermann_turn(&TurnCase {
+                convention: Convention::Sae,
+                wheelbase: 2.7,
+                track: 1.5,
+                radius: 10.0,
+                rear_steer_ratio: 1.0
+            }),
             Err(KinematicsError::RearSteerRatio { .. })
         ));
-        let g = ackermann_turn(Convention::Sae, 3.6, 2.0, 6.0, 0.0).unwrap();
+        let g = ackermann_turn(&TurnCase::front_steer(Convention::Sae, 3.6, 2.0, 6.0)).unwrap();
         assert!(matches!(
             steady_trailer(&g, 0.0, 8.0, 2.5),
             Err(KinematicsError::NoSteadyTrailerPath { .. })
@@ -279,7 +318,14 @@ mod tests {
             (-20.0, 0.0, -0.5, 10.0, Convention::Iso),
             (12.0, -0.4, 0.8, 6.0, Convention::Sae),
         ] {
-            let turn = ackermann_turn(conv, 3.5, 2.0, r, k).unwrap();
+            let turn = ackermann_turn(&TurnCase {
+                convention: conv,
+                wheelbase: 3.5,
+                track: 2.0,
+                radius: r,
+                rear_steer_ratio: k,
+            })
+            .unwrap();
             let st = steady_trailer(&turn, h, lt, 2.4).unwrap();
             let closed = (st.hitch_radius.powi(2) - lt * lt).sqrt();
             assert!((st.axle_radius - closed).abs() < TOL);
@@ -314,7 +360,7 @@ mod tests {
         fn ackermann_wheels_have_no_lateral_velocity(r in 3.0..200.0f64, left in proptest::bool::ANY,
                 k in -1.5..0.9f64, omega in -1.0..1.0f64, iso in proptest::bool::ANY) {
             let r = if left { -r } else { r };
-            let g = ackermann_turn(conv(iso), 2.8, 1.6, r, k).unwrap();
+            let g = ackermann_turn(&TurnCase { convention: conv(iso), wheelbase: 2.8, track: 1.6, radius: r, rear_steer_ratio: k }).unwrap();
             let motion = PlanarMotion { velocity: g.point_velocity([0.0, 0.0], omega), yaw_rate: omega };
             for w in Wheel::ALL {
                 let p = g.wheel_position(w, conv(iso));
@@ -332,8 +378,8 @@ mod tests {
         /// SAE and ISO mirror each other: the same physical right turn has opposite signs.
         #[test]
         fn sae_and_iso_turns_are_mirrored(r in 3.0..200.0f64, k in -1.5..0.9f64) {
-            let s = ackermann_turn(Convention::Sae, 2.8, 1.6, r, k).unwrap();
-            let i = ackermann_turn(Convention::Iso, 2.8, 1.6, -r, k).unwrap();
+            let s = ackermann_turn(&TurnCase { convention: Convention::Sae, wheelbase: 2.8, track: 1.6, radius: r, rear_steer_ratio: k }).unwrap();
+            let i = ackermann_turn(&TurnCase { convention: Convention::Iso, wheelbase: 2.8, track: 1.6, radius: -r, rear_steer_ratio: k }).unwrap();
             prop_assert!((s.steer.front_left + i.steer.front_left).abs() < TOL);
             prop_assert!((s.steer.rear_right + i.steer.rear_right).abs() < TOL);
             prop_assert!((s.turn_centre[0] - i.turn_centre[0]).abs() < TOL);
@@ -347,7 +393,7 @@ mod tests {
         fn steady_hitch_angle_is_an_equilibrium(r in 9.0..200.0f64, left in proptest::bool::ANY,
                 h in -1.0..2.0f64, lt in 1.0..8.0f64, iso in proptest::bool::ANY) {
             let r = if left { -r } else { r };
-            let turn = ackermann_turn(conv(iso), 3.0, 2.0, r, 0.0).unwrap();
+            let turn = ackermann_turn(&TurnCase::front_steer(conv(iso), 3.0, 2.0, r)).unwrap();
             let st = steady_trailer(&turn, h, lt, 2.0).unwrap();
             let motion = PlanarMotion { velocity: turn.point_velocity([0.0, 0.0], 0.3), yaw_rate: 0.3 };
             let geom = TrailerGeometry::new(h, lt, 2.0).unwrap();

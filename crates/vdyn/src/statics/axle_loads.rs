@@ -167,6 +167,28 @@ pub struct AxleLoads {
 }
 
 /// Solves the axle loads of a case (see the module docs for the equations).
+///
+/// ```
+/// use vdyn::statics::{AxleLoadCase, Grade, axle_loads};
+///
+/// // 1500 kg, b = 1.2 m, c = 1.5 m, h = 0.55 m, up a 6 % grade against 500 N of drag at 0.6 m.
+/// let mut case = AxleLoadCase::at_rest(1500.0, 9.81, 1.2, 1.5, 0.55);
+/// case.grade = Grade::exact(0.06f64.atan());
+/// case.drag = 500.0;
+/// case.drag_height = 0.6;
+/// let r = axle_loads(&case)?;
+/// // Gillespie eq. 2-3: W_f = (W c cos θ − D_A h_a − W h sin θ) / L.
+/// let (w, th) = (1500.0 * 9.81, 0.06f64.atan());
+/// let wf = (w * 1.5 * th.cos() - 500.0 * 0.6 - w * 0.55 * th.sin()) / 2.7;
+/// assert!((r.front_axle_n.unwrap() - wf).abs() < 1e-9);
+/// assert!((r.front_axle_n.unwrap() + r.rear_axle_n.unwrap() - w * th.cos()).abs() < 1e-9);
+/// # Ok::<(), vdyn::statics::StaticsError>(())
+/// ```
+///
+/// # Errors
+///
+/// [`StaticsError::Invalid`] for a negative b or c, a wheelbase that is not positive, or a mass,
+/// gravity or CG height out of range (from the planar solve).
 pub fn axle_loads(case: &AxleLoadCase) -> Result<AxleLoads, StaticsError> {
     super::positive("wheelbase", case.wheelbase())?;
     super::non_negative("cg_to_front_axle", case.cg_to_front_axle)?;

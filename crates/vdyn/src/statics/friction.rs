@@ -98,7 +98,26 @@ pub struct FrictionResult {
     pub lift_off_pull_n: Option<f64>,
 }
 
-/// Pulls the block.
+/// Pulls the block (see the module docs for the equations).
+///
+/// ```
+/// use vdyn::statics::{BlockState, FrictionBlock, pull_block};
+///
+/// // 100 N block, μs = 0.4, μk = 0.3: a 30 N pull is held, a 50 N pull slides it at
+/// // a = (P − μk W)/m.
+/// let held = pull_block(&FrictionBlock::level(100.0, 9.81, 30.0, 0.4, 0.3))?;
+/// assert_eq!(held.state, BlockState::Static);
+/// assert!((held.friction_n.unwrap() + 30.0).abs() < 1e-12);
+/// let slides = pull_block(&FrictionBlock::level(100.0, 9.81, 50.0, 0.4, 0.3))?;
+/// assert_eq!(slides.state, BlockState::Sliding);
+/// assert!((slides.accel_mps2.unwrap() - (50.0 - 30.0) / (100.0 / 9.81)).abs() < 1e-12);
+/// # Ok::<(), vdyn::statics::StaticsError>(())
+/// ```
+///
+/// # Errors
+///
+/// [`StaticsError::Invalid`] for a weight or gravity that is not positive, a negative μs or μk,
+/// a pull that is not finite, a pull angle outside (−90°, 90°) or an incline outside [0°, 90°).
 pub fn pull_block(b: &FrictionBlock) -> Result<FrictionResult, StaticsError> {
     super::positive("weight", b.weight)?;
     super::positive("gravity", b.gravity)?;

@@ -152,6 +152,37 @@ impl PlanarProblem {
     }
 
     /// Solves the three equilibrium equations for the three unknowns.
+    ///
+    /// ```
+    /// use vdyn::statics::{Contact, ContactLaw, Grade, PlanarProblem};
+    ///
+    /// // Rear-wheel drive at the friction limit μ = 0.8: the acceleration is the unknown, and
+    /// // the rear load is W b/(L − μ h) (Gillespie §2), b = 1.2 m, c = 1.5 m, h = 0.55 m.
+    /// let p = PlanarProblem {
+    ///     mass: 1500.0,
+    ///     gravity: 9.81,
+    ///     grade: Grade::level(),
+    ///     cg_height: 0.55,
+    ///     contacts: vec![
+    ///         Contact { x: 1.2, law: ContactLaw::FreeRolling },
+    ///         Contact { x: -1.5, law: ContactLaw::Proportional { coefficient: 0.8 } },
+    ///     ],
+    ///     loads: vec![],
+    ///     accel: None,
+    ///     lumped_traction: false,
+    /// };
+    /// let s = p.solve()?;
+    /// let w = 1500.0 * 9.81;
+    /// assert!((s.normal_loads[1] - w * 1.2 / (2.7 - 0.8 * 0.55)).abs() < 1e-9);
+    /// # Ok::<(), vdyn::statics::StaticsError>(())
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// [`StaticsError::NotDeterminate`] unless there are exactly three unknowns,
+    /// [`StaticsError::Singular`] when the equations are (for example a CG on the ground that
+    /// should tip), [`StaticsError::Invalid`] for a mass or gravity that is not positive or a
+    /// negative CG height.
     pub fn solve(&self) -> Result<PlanarSolution, StaticsError> {
         super::positive("mass", self.mass)?;
         super::positive("gravity", self.gravity)?;

@@ -179,6 +179,37 @@ fn solve(b: &RollingBody, sliding: Option<f64>) -> Result<(f64, f64, f64, f64), 
 }
 
 /// Rolls or slides the body (see the module docs).
+///
+/// ```
+/// use vdyn::statics::{RollingBody, Shape, roll};
+///
+/// // A uniform disc (J = m R²/2) down a 20° incline with μs = 0.5 rolls: ẍ = (2/3) g sin α.
+/// let (m, r, alpha) = (10.0, 0.3, 20f64.to_radians());
+/// let body = RollingBody {
+///     mass: m,
+///     gravity: 9.81,
+///     radius: r,
+///     inertia: Shape::Disk.inertia_factor() * m * r * r,
+///     incline: alpha,
+///     pull: 0.0,
+///     pull_height: r,
+///     torque: 0.0,
+///     mu_s: Some(0.5),
+///     mu_k: Some(0.4),
+///     rolling_resistance_length: None,
+///     time: 1.0,
+/// };
+/// let s = roll(&body)?;
+/// assert!(s.rolls_without_slip);
+/// assert!((s.accel_mps2 - 2.0 / 3.0 * 9.81 * alpha.sin()).abs() < 1e-12);
+/// # Ok::<(), vdyn::statics::StaticsError>(())
+/// ```
+///
+/// # Errors
+///
+/// [`StaticsError::Invalid`] for a mass, radius or inertia that is not positive, a negative pull
+/// height or friction coefficient, an incline outside (−90°, 90°), or another input out of its
+/// range; [`StaticsError::Singular`] when the equations of motion are singular.
 pub fn roll(b: &RollingBody) -> Result<WheelSolution, StaticsError> {
     super::positive("mass", b.mass)?;
     super::positive("radius", b.radius)?;
