@@ -658,23 +658,25 @@ impl VehicleBasics {
         self.cg_to_front_axle + self.cg_to_rear_axle
     }
 
-    /// The mass or an error naming the options that give it.
+    /// The mass or an error naming the options and the vehicle-file key that give it.
     pub fn require_mass(&self) -> Result<f64> {
-        self.mass.ok_or_else(|| {
-            anyhow!(
-                "no mass for vehicle `{}`: give --mass or --weight (or a --vehicle that has one)",
+        self.mass.ok_or_else(|| match self.vehicle {
+            Some(_) => anyhow!(
+                "no mass for vehicle `{}`: give --mass or --weight, or add `mass` to its vehicle file",
                 self.name
-            )
+            ),
+            None => anyhow!("no mass: give --mass or --weight (or a --vehicle whose file has `mass`)"),
         })
     }
 
-    /// The CG height or an error naming the option that gives it.
+    /// The CG height or an error naming the option and the vehicle-file key that give it.
     pub fn require_cg_height(&self) -> Result<f64> {
-        self.cg_height.ok_or_else(|| {
-            anyhow!(
-                "no CG height for vehicle `{}`: give --cg-height (or a --vehicle that has one)",
+        self.cg_height.ok_or_else(|| match self.vehicle {
+            Some(_) => anyhow!(
+                "no CG height for vehicle `{}`: give --cg-height, or add `cg_height` to its vehicle file",
                 self.name
-            )
+            ),
+            None => anyhow!("no CG height: give --cg-height (or a --vehicle whose file has `cg_height`)"),
         })
     }
 }

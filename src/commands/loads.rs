@@ -104,7 +104,7 @@ fn mass_and_height(v: &VehicleArgs, units: &UnitContext) -> Result<(f64, Option<
     let height = v.cg_height.as_ref().map(Length::si).or_else(|| vehicle.as_ref().and_then(|v| v.cg_height));
     match v.mass_flag(units).or_else(|| vehicle.as_ref().and_then(|v| v.mass)) {
         Some(m) => Ok((m, height)),
-        None => bail!("no mass: give --mass or --weight (or a --vehicle that has `mass`)"),
+        None => bail!("no mass: give --mass or --weight (or a --vehicle whose file has `mass`)"),
     }
 }
 
@@ -145,7 +145,7 @@ fn run_wheels(a: &LoadsArgs, units: &UnitContext) -> Result<()> {
         Some(h) => h,
         None if !needs_h => 0.0,
         None => bail!(
-            "no CG height: give --cg-height (or a --vehicle that has `cg_height`); needed with --grade, --ax, --ay or --drag"
+            "no CG height: give --cg-height (or a --vehicle whose file has `cg_height`); needed with --grade, --ax, --ay or --drag"
         ),
     };
     let drag_height = match &a.drag_height {
@@ -327,7 +327,7 @@ pub fn run(a: &LoadsArgs) -> Result<()> {
         Some(h) => h,
         None if !needs_h => 0.0,
         None => bail!(
-            "no CG height for vehicle `{}`: give --cg-height (needed for grade, acceleration, drag or hitch loads)",
+            "no CG height for vehicle `{}`: give --cg-height, or add `cg_height` to its vehicle file (needed for grade, acceleration, drag or hitch loads)",
             v.name
         ),
     };

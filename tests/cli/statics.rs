@@ -847,6 +847,31 @@ fn loads_with_wheels_refuses_the_hitch_and_two_axles_refuse_ay() {
     fails_with(&["loads", "--wheel", "1,0", "--wheel", "-1,0.5", "--wheel", "-1,-0.5"], &["mass", "--mass"]);
 }
 
+#[test]
+fn a_vehicle_without_mass_is_told_which_flag_or_key_supplies_it() {
+    // The semi-trailer truck preset has no mass: each subcommand names its own flags and the file key.
+    for cmd in [
+        &["limits", "--vehicle", "semi-trailer-truck", "--mu", "0.8"][..],
+        &["loads", "--vehicle", "semi-trailer-truck"],
+    ] {
+        fails_with(cmd, &["semi-trailer-truck", "--mass", "--weight", "`mass`"]);
+    }
+    fails_with(
+        &["limits", "--mass", "1t", "--wheelbase", "2.5m", "--cg-to-front", "1m", "--mu", "0.8"],
+        &["--cg-height", "`cg_height`"],
+    );
+    // `tire check` has no --mass: the library's message names the key alone.
+    let tir = std::fs::read_dir(crate::util::repo().join("data/tires"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| p.extension().is_some_and(|x| x == "tir"))
+        .unwrap();
+    let out =
+        vdyn().args(["tire", "check"]).arg(&tir).args(["--vehicle", "semi-trailer-truck"]).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && err.contains("`mass`") && !err.contains("--mass"), "{err}");
+}
+
 /// The loads of `vdyn loads --wheel ...` as numbers (a null, a tipped body, panics).
 fn wheel_numbers(v: &Value) -> Vec<f64> {
     v["wheel_loads_n"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()

@@ -150,7 +150,7 @@ impl Basics {
     fn require_mass(&self) -> PyResult<f64> {
         self.mass.ok_or_else(|| {
             errors::input_error(format!(
-                "mass: vehicle `{}` has no mass, give mass= (or a vehicle that has one)",
+                "mass: vehicle `{}` has no mass, give mass= (or add `mass` to its vehicle file)",
                 self.name
             ))
         })
@@ -386,7 +386,7 @@ pub fn limits<'py>(
     let m = v.require_mass()?;
     let h = v.cg_height.ok_or_else(|| {
         errors::input_error(format!(
-            "cg_height: vehicle `{}` has none, give cg_height= (or a vehicle that has one)",
+            "cg_height: vehicle `{}` has none, give cg_height= (or add `cg_height` to its vehicle file)",
             v.name
         ))
     })?;

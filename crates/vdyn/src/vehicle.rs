@@ -608,23 +608,32 @@ impl Vehicle {
         }
     }
 
-    /// The mass, or an error saying which computation needed it.
+    /// The mass, or an error naming the quantity, its key and which computation needed it (no
+    /// front end's option: the command-line tool and the binding add theirs).
+    ///
+    /// # Errors
+    ///
+    /// [`VehicleError::Missing`] when the vehicle has no `mass`.
     pub fn require_mass(&self, needed_for: &'static str) -> Result<f64, VehicleError> {
         self.mass.ok_or_else(|| VehicleError::Missing {
             vehicle: self.name.clone(),
             key: "mass",
             needed_for,
-            hint: "add `mass` to the vehicle file or pass --mass",
+            hint: "add `mass` to the vehicle file",
         })
     }
 
-    /// The CG height, or an error saying which computation needed it.
+    /// The CG height, or an error naming the quantity, its key and which computation needed it.
+    ///
+    /// # Errors
+    ///
+    /// [`VehicleError::Missing`] when the vehicle has no `cg_height`.
     pub fn require_cg_height(&self, needed_for: &'static str) -> Result<f64, VehicleError> {
         self.cg_height.ok_or_else(|| VehicleError::Missing {
             vehicle: self.name.clone(),
             key: "cg_height",
             needed_for,
-            hint: "add `cg_height` to the vehicle file or pass --cg-height",
+            hint: "add `cg_height` to the vehicle file",
         })
     }
 
@@ -864,7 +873,12 @@ mod tests {
         assert_eq!((t.wheelbase, t.hitch_length, t.total_length), (8.1, 12.0, 16.5));
         assert!(v.mass.is_none());
         let err = v.require_mass("axle loads").unwrap_err().to_string();
-        assert!(err.contains("semi-trailer-truck") && err.contains("--mass"), "{err}");
+        // The quantity and the file's key, never a command-line flag (front ends add their own).
+        assert!(
+            err.contains("semi-trailer-truck") && err.contains("`mass`") && err.contains("axle loads"),
+            "{err}"
+        );
+        assert!(!err.contains("--"), "{err}");
     }
 
     #[test]
