@@ -7,7 +7,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyString;
 use vdyn::UnitContext;
 use vdyn::frames::Convention;
-use vdyn::kinematics::report::{KinematicsCase, report};
+use vdyn::kinematics::report::{BodyAcceleration, KinematicsCase, report};
 use vdyn::kinematics::trailer::{HitchState, TrailerGeometry};
 use vdyn::kinematics::wheels::{AxleGeometry, PlanarMotion, SteerAngles};
 use vdyn::units::Dimension;
@@ -83,13 +83,16 @@ fn chain(
 /// `heading_deg`, `wheels` (each `name`, `position_m`, `steer_deg`, `velocity_body`,
 /// `velocity_wheel_mps`, `velocity_earth`, `lateral_velocity`, `slip_angle_deg`,
 /// `constraint_holds`), `hitch_angle_rate_no_slip`, `trailers`, `constraints` (each `name`,
-/// `equation`, `linear_form`, `residual_mps`), `warnings`.
+/// `equation`, `linear_form`, `residual_mps`), `warnings`. With `accel` (a_x, a_y), the CG's
+/// absolute acceleration A_o in body axes [m/s², `"0.3g"`], and/or `yaw_accel` ṙ [rad/s²], each
+/// wheel gets `acceleration_body_mps2` (and `acceleration_earth_mps2` with a heading):
+/// A_p = A_o + ω̇ × r + ω × (ω × r).
 #[pyfunction]
 #[pyo3(signature = (
     vehicle = None, *, cg_to_front_axle = None, cg_to_rear_axle = None, track = None, steer = None,
     rear_steer = None, yaw_rate = None, velocity = None, velocity_frame = "body", heading = None,
     convention = "sae", trailer_length = None, hitch_behind_cg = None, trailer_track = None,
-    hitch_angle = None, hitch_angle_rate = None
+    hitch_angle = None, hitch_angle_rate = None, accel = None, yaw_accel = None
 ))]
 #[allow(clippy::too_many_arguments, reason = "the keyword arguments of vdyn kinematics' options")]
 pub fn kinematics<'py>(
@@ -110,6 +113,8 @@ pub fn kinematics<'py>(
     trailer_track: Option<&Bound<'py, PyAny>>,
     hitch_angle: Option<&Bound<'py, PyAny>>,
     hitch_angle_rate: Option<&Bound<'py, PyAny>>,
+    accel: Option<&Bound<'py, PyAny>>,
+    yaw_accel: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     // No gravity enters the kinematics.
     let units = UnitContext::default();
@@ -252,6 +257,23 @@ pub fn kinematics<'py>(
         })?;
         trailers.push((g, HitchState { angle: *angle, angle_rate: *rate }));
     }
+    let cg_accel = match list(accel, Dimension::Acceleration, "accel", &units)?.as_deref() {
+        None => None,
+        Some([x, y]) => Some([*x, *y]),
+        Some(other) => {
+            return Err(errors::input_error(format!(
+                "accel: {} values, expected two (a_x, a_y) of the CG in body axes",
+                other.len()
+            )));
+        }
+    };
+    let yaw_accel = optional(yaw_accel, Dimension::AngularAcceleration, "yaw_accel", &units)?;
+    let acceleration = match (cg_accel, yaw_accel) {
+        (None, None) => None,
+        (cg, r_dot) => {
+            Some(BodyAcceleration { cg: cg.unwrap_or([0.0, 0.0]), yaw_accel: r_dot.unwrap_or(0.0) })
+        }
+    };
     let r = report(&KinematicsCase {
         vehicle: b.name.clone(),
         convention,
@@ -261,7 +283,7 @@ pub fn kinematics<'py>(
         heading,
         velocity_in_earth_axes: earth,
         trailers,
-        acceleration: None,
+        acceleration,
     });
     result(py, &r, "kinematics")
 }

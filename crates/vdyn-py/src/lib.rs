@@ -158,6 +158,7 @@ fn _vdyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(statics::loads, m)?)?;
     m.add_function(wrap_pyfunction!(statics::limits, m)?)?;
     m.add_function(wrap_pyfunction!(statics::wheel, m)?)?;
+    m.add_function(wrap_pyfunction!(statics::friction, m)?)?;
     m.add_function(wrap_pyfunction!(frames::transform, m)?)?;
     m.add_function(wrap_pyfunction!(kinematics::kinematics, m)?)?;
     let cr = PyModule::new(m.py(), "commonroad")?;

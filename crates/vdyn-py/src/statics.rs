@@ -468,12 +468,13 @@ pub fn limits<'py>(
 /// when rolling). `mass` [kg] or `weight` [N]; `radius` R [m]; the spin inertia J from `shape`
 /// (`"disk"`, the default, `"ring"`, `"sphere"`, `"shell"`), `inertia` [kg·m²] or
 /// `gyration_radius` k [m] (J = m k²); `incline` α (down the slope is +x); `force` P [N] parallel
-/// to the surface at `force_height` H above the contact (default R, the axle; 2R is the top of
-/// the rim); `torque` T [N·m] in the rolling sense; `mu_s`, `mu_k` (without them rolling is
+/// to the surface, signed (+ along +x, − pulls up the slope), at `force_height` H above the
+/// contact (default R, the axle; 2R is the top of the rim); `torque` T [N·m] in the rolling sense; `mu_s`, `mu_k` (without them rolling is
 /// assumed and `required_mu` says what it needs); `rolling_resistance_length` a [m] (P ≈ N a/r,
 /// T = N a; a < R); `time` [s, default 1 s] for `x_m` and `r_theta_m`. Fields:
 /// `rolls_without_slip`, `accel_mps2`, `angular_accel_radps2`, `r_angular_accel_mps2`,
-/// `friction_n` (+ along +x), `normal_n`, `required_mu`, `max_incline_no_slip_deg`, `x_m`,
+/// `friction_n` (+ along +x), `normal_n`, `required_mu`, `min_incline_no_slip_deg` and
+/// `max_incline_no_slip_deg` (the band of no-slip inclines), `x_m`,
 /// `r_theta_m`, `time_s`, `rolling_friction_n`, `rolling_resistance_force_n`,
 /// `rolling_resistance_torque_nm`, `warnings`.
 #[pyfunction]
@@ -583,4 +584,83 @@ pub fn wheel<'py>(
     };
     let s = roll(&body).map_err(|e| from_statics("wheel", e))?;
     result(py, &s, "wheel")
+}
+
+/// A block pulled on a rough floor or incline (Coulomb friction): the fields of
+/// `vdyn friction --json`.
+///
+/// Axes: +x along the floor, up the slope on an `incline` θ (0 ≤ θ < 90°); `pull` P [N] signed
+/// along x, tilted by `pull_angle` φ away from the floor (above the horizontal, or above the
+/// slope; negative presses the block down). `weight` W [N] or `mass` [kg]; `mu_s`, `mu_k`
+/// (default μs). N = W cos θ − |P| sin φ, drive T = P cos φ − W sin θ; static while
+/// |T| < μs N, impending at equality, sliding beyond with F = −sgn(T) μk N. Fields: `state`
+/// (`static`, `impending`, `sliding`, `lifts_off`), `direction`, `friction_n`, `normal_n`,
+/// `accel_mps2`, `max_static_friction_n` (`None` when the pull lifts the block), `drive_n`,
+/// `lift_off_pull_n`.
+#[pyfunction]
+#[pyo3(signature = (*, pull, mu_s, weight = None, mass = None, mu_k = None, pull_angle = None, incline = None, gravity = None))]
+#[allow(clippy::too_many_arguments, reason = "the keyword arguments of vdyn friction's options")]
+pub fn friction<'py>(
+    py: Python<'py>,
+    pull: &Bound<'py, PyAny>,
+    mu_s: &Bound<'py, PyAny>,
+    weight: Option<&Bound<'py, PyAny>>,
+    mass: Option<&Bound<'py, PyAny>>,
+    mu_k: Option<&Bound<'py, PyAny>>,
+    pull_angle: Option<&Bound<'py, PyAny>>,
+    incline: Option<&Bound<'py, PyAny>>,
+    gravity: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    use vdyn::statics::{FrictionBlock, pull_block};
+    let units = gravity_units(gravity)?;
+    let g = units.gravity;
+    let opt = |v, dim, what: &str| optional(v, dim, what, &units);
+    let weight = match (opt(weight, Dimension::Force, "weight")?, opt(mass, Dimension::Mass, "mass")?) {
+        (Some(_), Some(_)) => {
+            return Err(errors::input_error("mass: give weight or mass, not both".to_string()));
+        }
+        (Some(w), None) => w,
+        (None, Some(m)) => m * g,
+        (None, None) => return Err(errors::input_error("weight: give weight= or mass=".to_string())),
+    };
+    if weight <= 0.0 {
+        return Err(errors::input_error(format!("weight: {weight} N must be positive")));
+    }
+    let mu_s = quantity_in(mu_s, Dimension::Dimensionless, "mu_s", &units)?;
+    let mu_k = opt(mu_k, Dimension::Dimensionless, "mu_k")?.unwrap_or(mu_s);
+    for (what, mu) in [("mu_s", mu_s), ("mu_k", mu_k)] {
+        if mu < 0.0 {
+            return Err(errors::input_error(format!("{what}: {mu} must be ≥ 0")));
+        }
+    }
+    if mu_k > mu_s {
+        return Err(errors::input_error(format!(
+            "mu_k: {mu_k} exceeds mu_s {mu_s}; kinetic friction should not exceed static friction"
+        )));
+    }
+    let pull_angle = opt(pull_angle, Dimension::Angle, "pull_angle")?.unwrap_or(0.0);
+    if pull_angle.abs() >= std::f64::consts::FRAC_PI_2 {
+        return Err(errors::input_error(format!(
+            "pull_angle: {pull_angle} rad ({} deg) is outside -90 deg..90 deg (a number is in radians; write \"30deg\")",
+            pull_angle.to_degrees()
+        )));
+    }
+    let incline = opt(incline, Dimension::Angle, "incline")?.unwrap_or(0.0);
+    if !(0.0..std::f64::consts::FRAC_PI_2).contains(&incline) {
+        return Err(errors::input_error(format!(
+            "incline: {incline} rad ({} deg) is outside 0 deg..90 deg (+x points up the slope, so give the pull's sign, not a negative incline)",
+            incline.to_degrees()
+        )));
+    }
+    let block = FrictionBlock {
+        weight,
+        gravity: g,
+        pull: quantity_in(pull, Dimension::Force, "pull", &units)?,
+        mu_s,
+        mu_k,
+        pull_angle,
+        incline,
+    };
+    let r = pull_block(&block).map_err(|e| from_statics("friction", e))?;
+    result(py, &r, "friction")
 }

@@ -86,10 +86,35 @@ def test_trailer_hitch_rate_is_the_kinematic_trailer_equation():
              "10deg,-5deg", "--hitch-angle-rate", "0.1,0", "--heading", "15deg"],
         ),
         (dict(vehicle="bmw-320i"), ["--vehicle", "bmw-320i"]),
+        (
+            dict(vehicle="bmw-320i", velocity=[15, 0.5], yaw_rate=0.25, steer="4deg", accel=["-2 m/s^2", "0.3g"],
+                 yaw_accel="0.5 rad/s^2", heading="20deg"),
+            ["--vehicle", "bmw-320i", "--velocity", "15,0.5", "--yaw-rate", "0.25", "--steer", "4deg",
+             "--accel=-2m/s^2,0.3g", "--yaw-accel", "0.5rad/s^2", "--heading", "20deg"],
+        ),
+        (
+            dict(vehicle="bmw-320i", velocity=[10, 0], yaw_accel=1.0),
+            ["--vehicle", "bmw-320i", "--velocity", "10,0", "--yaw-accel", "1"],
+        ),
     ],
 )
 def test_kinematics_fields_are_the_cli_json(kwargs, flags, run_cli):
     assert vdyn.kinematics(**kwargs) == json.loads(run_cli("kinematics", *flags, "--json"))
+
+
+def test_wheel_centre_accelerations_are_a_o_plus_euler_and_centripetal_terms():
+    # A point fixed in the body at (x, y) from the CG, ω = r about z, ω̇ = ṙ (SAE, body axes):
+    # A_p = (A_ox − ṙ y − r² x, A_oy + ṙ x − r² y).
+    ax, ay, r, rdot = -2.0, 1.5, 0.3, 0.8
+    k = vdyn.kinematics("bmw-320i", velocity=[12, 0], yaw_rate=r, accel=[ax, ay], yaw_accel=rdot)
+    for w in k.wheels:
+        x, y = w.position_m
+        want = [ax - rdot * y - r * r * x, ay + rdot * x - r * r * y]
+        assert w.acceleration_body_mps2 == pytest.approx(want, rel=1e-12, abs=1e-12)
+    with pytest.raises(vdyn.InputError, match=r"^accel: 3 values, expected two"):
+        vdyn.kinematics("bmw-320i", accel=[1, 2, 3])
+    with pytest.raises(vdyn.UnitError, match=r"^yaw_accel: "):
+        vdyn.kinematics("bmw-320i", yaw_accel="3 m")
 
 
 def test_kinematics_errors_name_the_argument():

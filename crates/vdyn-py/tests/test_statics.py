@@ -249,6 +249,16 @@ def test_wheel_rolling_and_sliding_down_an_incline_match_the_closed_forms():
             ["--mass", "1200", "--radius", "0.3", "--gyration-radius", "0.25", "--torque", "300N*m",
              "--rolling-resistance-length", "40mm"],
         ),
+        # Pulled up the slope (a negative pull: +x is down it) and a driven disc's no-slip band.
+        (
+            dict(mass=20, radius=0.3, incline="10deg", force=-60, force_height=0.6, mu_s=0.5, mu_k=0.4),
+            ["--mass", "20", "--radius", "0.3", "--incline", "10deg", "--force=-60", "--force-height", "0.6",
+             "--mu-s", "0.5", "--mu-k", "0.4"],
+        ),
+        (
+            dict(mass=20, radius=0.3, torque="-25 N*m", incline="5deg", mu_s=0.5),
+            ["--mass", "20", "--radius", "0.3", "--torque=-25N*m", "--incline", "5deg", "--mu-s", "0.5"],
+        ),
     ],
 )
 def test_wheel_fields_are_the_cli_json(kwargs, flags, run_cli):
@@ -258,6 +268,48 @@ def test_wheel_fields_are_the_cli_json(kwargs, flags, run_cli):
     warnings = r.pop("warnings")
     assert r == cli
     assert cli_warnings[: len(warnings)] == warnings, "the library's warnings, then the tool's own words"
+
+
+def test_driven_disc_no_slip_band_is_the_closed_form():
+    # A uniform disc (κ = 1/3) with a braking torque T = −25 N·m: F₀ = 2T/(3R), and rolling holds
+    # while |F₀ − κ W sin α| ≤ μs W cos α. With ρ = W √(κ² + μs²), φ = atan(μs/κ):
+    # α_max = φ + asin(F₀/ρ), α_min = max(0, asin(F₀/ρ) − φ).
+    m, r, t, mu = 20.0, 0.3, -25.0, 0.5
+    w, kappa = m * G, 1 / 3
+    f0 = 2 * t / (3 * r)
+    rho, phi = w * math.hypot(kappa, mu), math.atan(mu / kappa)
+    s = vdyn.wheel(mass=m, radius=r, torque=t, mu_s=mu)
+    assert s.max_incline_no_slip_deg == pytest.approx(math.degrees(phi + math.asin(f0 / rho)), rel=1e-9)
+    assert s.min_incline_no_slip_deg == pytest.approx(max(0.0, math.degrees(math.asin(f0 / rho) - phi)), abs=1e-9)
+
+
+def test_friction_matches_the_closed_forms_and_the_cli(run_cli):
+    # 100 N block up a 10° incline, pulled up the slope by 80 N at 20° above it, μs = 0.4, μk = 0.3:
+    # N = W cos θ − P sin φ, T = P cos φ − W sin θ > μs N, so it slides up with a = (T − μk N)/m.
+    w, p, th, ph, mus, muk = 100.0, 80.0, math.radians(10), math.radians(20), 0.4, 0.3
+    r = vdyn.friction(weight=w, pull=p, pull_angle="20deg", incline="10deg", mu_s=mus, mu_k=muk)
+    n = w * math.cos(th) - p * math.sin(ph)
+    t = p * math.cos(ph) - w * math.sin(th)
+    assert r.normal_n == pytest.approx(n, rel=1e-12) and r.drive_n == pytest.approx(t, rel=1e-12)
+    assert r.state == "sliding" and r.direction == "up_slope"
+    assert r.accel_mps2 == pytest.approx((t - muk * n) / (w / G), rel=1e-12)
+    cli = cli_json(run_cli, "friction", "--weight", "100N", "--pull", "80N", "--pull-angle", "20deg",
+                   "--incline", "10deg", "--mu-s", "0.4", "--mu-k", "0.3")
+    assert r == cli
+    # Held: a small pull on level ground is balanced by static friction; μk defaults to μs.
+    held = vdyn.friction(mass="10 kg", pull=20, mu_s=0.5)
+    assert held.state == "static" and held.friction_n == pytest.approx(-20, rel=1e-12)
+    assert held == cli_json(run_cli, "friction", "--mass", "10kg", "--pull", "20", "--mu-s", "0.5")
+    # Lifted: the pull's vertical part exceeds the weight, no load, the pull where lift-off begins.
+    up = vdyn.friction(weight=100, pull=300, pull_angle="30deg", mu_s=0.4)
+    assert up.state == "lifts_off" and up.normal_n is None
+    assert up.lift_off_pull_n == pytest.approx(100 / math.sin(math.radians(30)), rel=1e-12)
+    with pytest.raises(vdyn.InputError, match=r"^incline: .* is outside 0 deg..90 deg"):
+        vdyn.friction(weight=100, pull=10, mu_s=0.4, incline="-5deg")
+    with pytest.raises(vdyn.InputError, match=r"^mu_k: 0.6 exceeds mu_s 0.4"):
+        vdyn.friction(weight=100, pull=10, mu_s=0.4, mu_k=0.6)
+    with pytest.raises(vdyn.InputError, match=r"^weight: give weight= or mass="):
+        vdyn.friction(pull=10, mu_s=0.4)
 
 
 def test_wheel_errors_name_the_argument():

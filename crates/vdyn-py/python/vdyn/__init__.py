@@ -7,10 +7,11 @@
   the model right-hand sides with numpy arrays out and unit strings (``"60km/h"``) accepted in.
 - ``vdyn.simulate(scenario | **keys) -> Run``: vdyn's simulation engine (scenario files or their
   keys as keyword arguments), the run as numpy arrays, a pandas DataFrame or the CLI's run file.
-- ``vdyn.loads``, ``vdyn.limits``, ``vdyn.wheel``, ``vdyn.kinematics``, ``vdyn.transform``: axle
-  and wheel loads, traction/braking/tipping limits, a rolling body, wheel-centre velocities and
-  no-side-slip constraints, body/earth frame transforms, as ``vdyn.Result`` dicts with the
-  fields of ``vdyn loads|limits|wheel|kinematics|transform --json``.
+- ``vdyn.loads``, ``vdyn.limits``, ``vdyn.wheel``, ``vdyn.friction``, ``vdyn.kinematics``,
+  ``vdyn.transform``: axle and wheel loads, traction/braking/tipping limits, a rolling body, a
+  block on a rough floor or incline, wheel-centre velocities and accelerations and no-side-slip
+  constraints, body/earth frame transforms, as ``vdyn.Result`` dicts with the fields of
+  ``vdyn loads|limits|wheel|friction|kinematics|transform --json``.
 - ``vdyn.Batch(model, vehicle, n)``: many vehicles stepped together (RL environments, MPC
   rollouts), GIL released, threads for large batches.
 
@@ -38,6 +39,7 @@ from ._vdyn import (
     Vehicle,
     __version__,
     derivative,
+    friction,
     initial_state,
     kinematics,
     limits,
@@ -65,6 +67,7 @@ __all__ = [
     "VehicleError",
     "__version__",
     "derivative",
+    "friction",
     "initial_state",
     "kinematics",
     "limits",

@@ -294,13 +294,34 @@ def wheel(
     """A wheel or rolling body, as ``vdyn wheel --json``. Axes: +x along the surface and down
     the slope, spin positive in the rolling sense. ``mass`` [kg] or ``weight`` [N], ``radius`` R
     [m]; J from ``shape`` (``disk`` default, ``ring``, ``sphere``, ``shell``), ``inertia``
-    [kg·m²] or ``gyration_radius`` [m]; ``incline`` α; ``force`` P [N] along the surface at
-    ``force_height`` H above the contact (default R); ``torque`` [N·m]; ``mu_s``, ``mu_k``;
+    [kg·m²] or ``gyration_radius`` [m]; ``incline`` α; ``force`` P [N] along the surface, signed
+    (+ down the slope, − pulls up it), at ``force_height`` H above the contact (default R);
+    ``torque`` [N·m] (+ in the rolling sense, − braking); ``mu_s``, ``mu_k``;
     ``rolling_resistance_length`` a [m] (< R); ``time`` [s, default 1]. Fields:
     ``rolls_without_slip``, ``accel_mps2``, ``angular_accel_radps2``, ``r_angular_accel_mps2``,
-    ``friction_n``, ``normal_n``, ``required_mu``, ``max_incline_no_slip_deg``, ``x_m``,
+    ``friction_n``, ``normal_n``, ``required_mu``, ``min_incline_no_slip_deg`` and
+    ``max_incline_no_slip_deg`` (the band of inclines that roll without slip), ``x_m``,
     ``r_theta_m``, ``time_s``, ``rolling_friction_n``, ``rolling_resistance_force_n``,
     ``rolling_resistance_torque_nm``, ``warnings`` (the library's; the CLI adds a SLIP line)."""
+
+def friction(
+    *,
+    pull: Quantity,
+    mu_s: Quantity,
+    weight: Optional[Quantity] = None,
+    mass: Optional[Quantity] = None,
+    mu_k: Optional[Quantity] = None,
+    pull_angle: Optional[Quantity] = None,
+    incline: Optional[Quantity] = None,
+    gravity: Optional[Quantity] = None,
+) -> Result:
+    """A block pulled on a rough floor or incline (Coulomb friction), as ``vdyn friction
+    --json``. +x along the floor, up the slope on an ``incline`` θ in [0°, 90°); ``pull`` P [N]
+    signed along x, tilted by ``pull_angle`` φ away from the floor; ``weight`` [N] or ``mass``
+    [kg]; ``mu_s``, ``mu_k`` (default μs). N = W cos θ − |P| sin φ, T = P cos φ − W sin θ.
+    Fields: ``state`` (``static``, ``impending``, ``sliding``, ``lifts_off``), ``direction``,
+    ``friction_n``, ``normal_n``, ``accel_mps2``, ``max_static_friction_n`` (``None`` when the
+    block lifts off), ``drive_n``, ``lift_off_pull_n``."""
 
 def transform(
     vector: Optional[Sequence[Quantity]] = None,
@@ -340,6 +361,8 @@ def kinematics(
     trailer_track: Optional[Union[Quantity, Sequence[Quantity]]] = None,
     hitch_angle: Optional[Union[Quantity, Sequence[Quantity]]] = None,
     hitch_angle_rate: Optional[Union[Quantity, Sequence[Quantity]]] = None,
+    accel: Optional[Sequence[Quantity]] = None,
+    yaw_accel: Optional[Quantity] = None,
 ) -> Result:
     """Wheel-centre velocities, slip angles and no-side-slip constraints (v_P = v_O + Ω × R), and
     trailers on a hitch, as ``vdyn kinematics --json``. ``convention="sae"`` (x forward, y right;
@@ -354,4 +377,6 @@ def kinematics(
     ``lateral_velocity``, ``slip_angle_deg``, ``constraint_holds``), ``trailers``,
     ``constraints`` (``equation``, ``linear_form``, ``residual_mps``), ``warnings``; with a
     heading ``cg_velocity_earth_mps``, ``heading_deg``; with a trailer
-    ``hitch_angle_rate_no_slip``."""
+    ``hitch_angle_rate_no_slip``. With ``accel`` (a_x, a_y) of the CG in body axes [m/s²,
+    ``"0.3g"``] and/or ``yaw_accel`` ṙ [rad/s²], each wheel's ``acceleration_body_mps2`` (and
+    ``acceleration_earth_mps2`` with a heading), A_p = A_o + ω̇ × r + ω × (ω × r)."""
