@@ -13,7 +13,7 @@ pub mod steering;
 pub mod trailer;
 pub mod wheels;
 
-pub use point_motion::{RelativeMotion, RelativeMotionTerms, relative_motion, rigid_body_point};
+pub use point_motion::{BodyPoint, RelativeMotion, RelativeMotionTerms, relative_motion, rigid_body_point};
 
 /// Errors of the wheel, trailer and steering kinematics.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -79,17 +79,45 @@ pub fn relative_motion(m: &RelativeMotion) -> RelativeMotionTerms {
     }
 }
 
+/// A point fixed in a rigid body and the body's motion; all SI, components in the body's axes.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BodyPoint {
+    /// Velocity v_O of the body's reference point O [m/s].
+    pub origin_velocity: Vector3<f64>,
+    /// Acceleration a_O of O [m/s²].
+    pub origin_accel: Vector3<f64>,
+    /// Angular velocity Ω of the body [rad/s].
+    pub omega: Vector3<f64>,
+    /// Angular acceleration Ω̇ of the body [rad/s²].
+    pub omega_dot: Vector3<f64>,
+    /// Position R of the point from O [m].
+    pub position: Vector3<f64>,
+}
+
 /// Velocity and acceleration of a point fixed in a rigid body (Karnopp & Margolis eq. 1.18):
 /// returns (v_O + Ω × R, a_O + Ω̇ × R + Ω × (Ω × R)).
-pub fn rigid_body_point(
-    origin_velocity: &Vector3<f64>,
-    origin_accel: &Vector3<f64>,
-    omega: &Vector3<f64>,
-    omega_dot: &Vector3<f64>,
-    position: &Vector3<f64>,
-) -> (Vector3<f64>, Vector3<f64>) {
-    let transport = omega.cross(position);
-    (origin_velocity + transport, origin_accel + omega_dot.cross(position) + omega.cross(&transport))
+///
+/// ```
+/// use nalgebra::Vector3;
+/// use vdyn::kinematics::{BodyPoint, rigid_body_point};
+///
+/// // Spinning at 2 rad/s about z: a point 0.5 m out on x moves at Ω × R = (0, 1, 0) m/s and
+/// // accelerates towards the axis at Ω² R = 2 m/s².
+/// let p = BodyPoint {
+///     omega: Vector3::new(0.0, 0.0, 2.0),
+///     position: Vector3::new(0.5, 0.0, 0.0),
+///     ..BodyPoint::default()
+/// };
+/// let (v, a) = rigid_body_point(&p);
+/// assert!((v - Vector3::new(0.0, 1.0, 0.0)).norm() < 1e-15);
+/// assert!((a - Vector3::new(-2.0, 0.0, 0.0)).norm() < 1e-15);
+/// ```
+pub fn rigid_body_point(p: &BodyPoint) -> (Vector3<f64>, Vector3<f64>) {
+    let transport = p.omega.cross(&p.position);
+    (
+        p.origin_velocity + transport,
+        p.origin_accel + p.omega_dot.cross(&p.position) + p.omega.cross(&transport),
+    )
 }
 
 #[cfg(test)]
@@ -135,13 +163,12 @@ mod tests {
         // Karnopp & Margolis P1.11 in SAE axes (y right): the front right wheel at (a, w/2)
         // gets v_x − (w/2) r forward and v_y + a r lateral.
         let (vx, vy, r, a, half) = (20.0, 0.5, 0.3, 1.2, 0.8);
-        let (v, _) = rigid_body_point(
-            &Vector3::new(vx, vy, 0.0),
-            &Vector3::zeros(),
-            &Vector3::new(0.0, 0.0, r),
-            &Vector3::zeros(),
-            &Vector3::new(a, half, 0.0),
-        );
+        let (v, _) = rigid_body_point(&BodyPoint {
+            origin_velocity: Vector3::new(vx, vy, 0.0),
+            omega: Vector3::new(0.0, 0.0, r),
+            position: Vector3::new(a, half, 0.0),
+            ..BodyPoint::default()
+        });
         assert_relative_eq!(v, Vector3::new(vx - half * r, vy + a * r, 0.0), epsilon = 1e-14);
     }
 

@@ -54,13 +54,13 @@ pub struct BodyAcceleration {
 /// A_p = (A_ox − ṙ y − r² x, A_oy + ṙ x − r² y). The same in SAE and ISO axes (both
 /// right-handed; ẑ down or up with the yaw rate's sense).
 pub fn point_acceleration(a: &BodyAcceleration, yaw_rate: f64, position: [f64; 2]) -> [f64; 2] {
-    let (_, acc) = crate::kinematics::rigid_body_point(
-        &nalgebra::Vector3::zeros(),
-        &nalgebra::Vector3::new(a.cg[0], a.cg[1], 0.0),
-        &nalgebra::Vector3::new(0.0, 0.0, yaw_rate),
-        &nalgebra::Vector3::new(0.0, 0.0, a.yaw_accel),
-        &nalgebra::Vector3::new(position[0], position[1], 0.0),
-    );
+    let (_, acc) = crate::kinematics::rigid_body_point(&crate::kinematics::BodyPoint {
+        origin_velocity: nalgebra::Vector3::zeros(),
+        origin_accel: nalgebra::Vector3::new(a.cg[0], a.cg[1], 0.0),
+        omega: nalgebra::Vector3::new(0.0, 0.0, yaw_rate),
+        omega_dot: nalgebra::Vector3::new(0.0, 0.0, a.yaw_accel),
+        position: nalgebra::Vector3::new(position[0], position[1], 0.0),
+    });
     [acc.x, acc.y]
 }
 

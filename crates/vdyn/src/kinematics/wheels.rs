@@ -300,7 +300,7 @@ pub fn constraint_coefficients(
 mod tests {
     use super::*;
     use crate::frames::rot_z;
-    use crate::kinematics::rigid_body_point;
+    use crate::kinematics::{BodyPoint, rigid_body_point};
     use nalgebra::Vector3;
     use proptest::prelude::*;
 
@@ -424,8 +424,8 @@ mod tests {
             let steers = [d, d * 0.9, dr, dr];
             for i in 0..4 {
                 let z = Vector3::zeros();
-                let (v, _) = rigid_body_point(&Vector3::new(vx, vy, 0.0), &z, &Vector3::new(0.0, 0.0, r),
-                    &z, &Vector3::new(pos[i][0], pos[i][1], 0.0));
+                let (v, _) = rigid_body_point(&BodyPoint { origin_velocity: Vector3::new(vx, vy, 0.0), origin_accel: z,
+                    omega: Vector3::new(0.0, 0.0, r), omega_dot: z, position: Vector3::new(pos[i][0], pos[i][1], 0.0) });
                 let wheel_axes = rot_z(steers[i]).transpose() * v;
                 let earth = rot_z(h) * v;
                 prop_assert!((w[i].velocity_body[0] - v.x).abs() < TOL && (w[i].velocity_body[1] - v.y).abs() < TOL);
