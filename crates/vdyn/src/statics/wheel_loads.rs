@@ -50,7 +50,9 @@
 //!
 //! Where the body tips, the result says at which longitudinal acceleration, lateral acceleration
 //! or grade the tipping begins, varying that one input from zero to its given value with the
-//! others as given (when it is non-zero and the body stands with it at zero). On level ground a
+//! others as given (when it is non-zero and the body stands with it at zero). The resultant is
+//! linear in a_x and a_y, so those thresholds are where its straight path crosses an edge of the
+//! convex hull; the grade's (not linear: tan θ and 1/cos θ) is found by bisection. On level ground a
 //! rectangle tips sideways at |a_y|/g = (t/2)/h, backwards at a_x/g = c/h, and on a grade with
 //! tan θ = c/h.
 
@@ -236,6 +238,66 @@ fn tipping_begins(given: f64, at: impl Fn(f64) -> WheelLoadCase) -> Option<f64> 
     Some(0.5 * (lo + hi))
 }
 
+/// The convex hull of `points`, counter-clockwise (Andrew's monotone chain; collinear points
+/// dropped).
+fn hull(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let mut p = points.to_vec();
+    p.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    let cross =
+        |o: (f64, f64), a: (f64, f64), b: (f64, f64)| (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0);
+    let chain = |pts: &mut dyn Iterator<Item = (f64, f64)>| {
+        let mut out: Vec<(f64, f64)> = Vec::new();
+        for q in pts {
+            while let [.., a, b] = out[..] {
+                if cross(a, b, q) > 0.0 {
+                    break;
+                }
+                out.pop();
+            }
+            out.push(q);
+        }
+        out.pop();
+        out
+    };
+    let mut lower = chain(&mut p.iter().copied());
+    let upper = chain(&mut p.iter().rev().copied());
+    lower.extend(upper);
+    lower
+}
+
+/// The fraction t ∈ [0, 1] of the way from `from` (inside the convex hull of `points`) to `to`
+/// at which the straight path first leaves the hull: each edge A→B of the counter-clockwise hull,
+/// with outward normal n, keeps n·(P − A) ≤ 0, so the path leaves at the smallest
+/// t = −n·(from − A) / n·(to − from) over the edges it heads out through. `None` if it stays in.
+fn leaves_hull(points: &[(f64, f64)], from: (f64, f64), to: (f64, f64)) -> Option<f64> {
+    let h = hull(points);
+    let d = (to.0 - from.0, to.1 - from.1);
+    let mut first: Option<f64> = None;
+    for (i, &a) in h.iter().enumerate() {
+        let Some(&b) = h.get((i + 1) % h.len()) else { continue };
+        let n = (b.1 - a.1, a.0 - b.0);
+        let out = n.0 * d.0 + n.1 * d.1;
+        if out > 0.0 {
+            let t = -(n.0 * (from.0 - a.0) + n.1 * (from.1 - a.1)) / out;
+            first = Some(first.map_or(t, |f| f.min(t)));
+        }
+    }
+    first.filter(|t| (0.0..=1.0).contains(t))
+}
+
+/// [`tipping_begins`] for an input the resultant is linear in (a_x, a_y): the exact crossing of
+/// the support polygon's edge, from the resultants at 0 and at `given`.
+fn tipping_begins_linear(given: f64, at: impl Fn(f64) -> WheelLoadCase) -> Option<f64> {
+    if given == 0.0 || !stands(&at(0.0)) || stands(&at(given)) {
+        return None;
+    }
+    let (start, end) = (at(0.0), at(given));
+    match leaves_hull(&start.positions, start.resultant(), end.resultant()) {
+        Some(t) => Some(t * given),
+        None => tipping_begins(given, at),
+    }
+}
+
 /// Checks the inputs of a case.
 fn check(case: &WheelLoadCase) -> Result<(), StaticsError> {
     super::positive("mass", case.mass)?;
@@ -343,8 +405,8 @@ pub fn wheel_loads(case: &WheelLoadCase) -> Result<WheelLoads, StaticsError> {
     };
     let tipped = |mut out: WheelLoads| {
         out.lift_off = negative(&first);
-        let ax = tipping_begins(case.accel, |accel| WheelLoadCase { accel, ..case.clone() });
-        let ay = tipping_begins(case.lateral_accel, |lateral_accel| WheelLoadCase {
+        let ax = tipping_begins_linear(case.accel, |accel| WheelLoadCase { accel, ..case.clone() });
+        let ay = tipping_begins_linear(case.lateral_accel, |lateral_accel| WheelLoadCase {
             lateral_accel,
             ..case.clone()
         });
@@ -591,14 +653,14 @@ mod tests {
             };
             let ay = s * over * G * t / 2.0 / h;
             let r = tipped(&WheelLoadCase { lateral_accel: ay, ..base.clone() })?;
-            prop_assert!((r.tip_lateral_accel_g.unwrap() - s * t / 2.0 / h).abs() < 1e-9);
+            prop_assert!((r.tip_lateral_accel_g.unwrap() - s * t / 2.0 / h).abs() < 1e-12);
             prop_assert!(r.tip_accel_g.is_none() && r.tip_grade_deg.is_none());
             // Only wheels on the inside of the turn (right for a_y > 0) would need a negative load.
             let inner = if sign { [1, 3] } else { [0, 2] };
             prop_assert!(!r.lift_off.is_empty() && r.lift_off.iter().all(|i| inner.contains(i)), "{:?}", r.lift_off);
             let lim = if sign { c / h } else { -b / h };
             let r = tipped(&WheelLoadCase { accel: over * lim * G, ..base.clone() })?;
-            prop_assert!((r.tip_accel_g.unwrap() - lim).abs() < 1e-9);
+            prop_assert!((r.tip_accel_g.unwrap() - lim).abs() < 1e-12);
             prop_assert!((r.tip_accel_mps2.unwrap() - lim * G).abs() < 1e-8);
             let angle = lim.atan();
             let r = tipped(&WheelLoadCase { grade: Grade::exact((over * angle).clamp(-1.5, 1.5)), ..base.clone() })?;
@@ -692,6 +754,18 @@ mod tests {
         let r = wheel_loads(&case(100.0, &pts)).unwrap();
         assert!(r.tips);
         assert_eq!(r.wheel_loads_n, vec![None; 4]);
+    }
+
+    #[test]
+    fn the_support_polygon_is_the_convex_hull_and_a_path_leaves_it_at_its_edge() {
+        // A square with a point inside and one on an edge: the hull is the four corners.
+        let pts = [(1.0, 1.0), (-1.0, 1.0), (0.2, 0.1), (-1.0, -1.0), (1.0, -1.0), (1.0, 0.0)];
+        let mut h = hull(&pts);
+        h.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+        assert_eq!(h, vec![(-1.0, -1.0), (-1.0, 1.0), (1.0, -1.0), (1.0, 1.0)]);
+        // From the centre towards (3, 0.5): the edge x = 1 is a third of the way.
+        assert_eq!(leaves_hull(&pts, (0.0, 0.0), (3.0, 0.5)), Some(1.0 / 3.0));
+        assert_eq!(leaves_hull(&pts, (0.0, 0.0), (0.5, 0.5)), None);
     }
 
     #[test]
