@@ -182,6 +182,15 @@ impl PlanarMotion {
     pub fn point_velocity(&self, position: [f64; 2]) -> [f64; 2] {
         [self.velocity[0] - self.yaw_rate * position[1], self.velocity[1] + self.yaw_rate * position[0]]
     }
+
+    /// The instant centre of the motion [m] from the reference point, body axes: the one body
+    /// point at rest, (−v_y/r, v_x/r) (v + r·(−y, x) = 0). `None` for a yaw rate of zero, when
+    /// the body translates and the centre is at infinity. Every wheel that rolls without side
+    /// slip has its axle line (perpendicular to its plane) through this point.
+    pub fn instant_centre(&self) -> Option<[f64; 2]> {
+        let r = self.yaw_rate;
+        (r != 0.0 && r.is_finite()).then(|| [-self.velocity[1] / r, self.velocity[0] / r])
+    }
 }
 
 /// Rotates a planar vector by `angle` [rad] in the right-handed sense of its axes.
@@ -338,6 +347,25 @@ mod tests {
         };
         let w = four_wheels(convention, &geometry(), &SteerAngles::parallel(d, 0.0), &motion, heading);
         [w[0].lateral_velocity, w[1].lateral_velocity, w[2].lateral_velocity, w[3].lateral_velocity]
+    }
+
+    #[test]
+    fn the_instant_centre_is_at_rest_and_on_every_rolling_wheels_axle_line() {
+        // Kinematic turn (v_y = b r, r = v tan δ / L): the centre is beside the rear axle at
+        // v_x / r, and a front wheel steered by δ has its axle line through it.
+        let g = AxleGeometry::new(1.2, 1.5, 1.5, 1.5).unwrap();
+        let (v, delta) = (10.0, 0.2_f64);
+        let r = v * delta.tan() / g.wheelbase();
+        let motion = PlanarMotion { velocity: [v, 1.5 * r], yaw_rate: r };
+        let c = motion.instant_centre().unwrap();
+        assert!((c[0] + 1.5).abs() < 1e-12 && (c[1] - v / r).abs() < 1e-9, "{c:?}");
+        let at_rest = motion.point_velocity(c);
+        assert!(at_rest[0].abs() < 1e-12 && at_rest[1].abs() < 1e-12);
+        // Front axle at x = 1.2: the line from it to C is perpendicular to the wheel's heading.
+        let to_c = [c[0] - 1.2, c[1]];
+        let heading = [delta.cos(), delta.sin()];
+        assert!((to_c[0] * heading[0] + to_c[1] * heading[1]).abs() < 1e-9);
+        assert_eq!(PlanarMotion { velocity: [v, 0.0], yaw_rate: 0.0 }.instant_centre(), None);
     }
 
     #[test]
