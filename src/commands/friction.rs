@@ -46,6 +46,8 @@ pub struct FrictionArgs {
     /// Print the equations with the numbers substituted, step by step.
     #[arg(long)]
     explain: bool,
+    #[command(flatten)]
+    diagram: super::diagram::DiagramArg,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -159,6 +161,7 @@ pub fn run(a: &FrictionArgs) -> Result<()> {
         incline: a.incline.si(),
     };
     let r = pull_block(&b)?;
+    a.diagram.write(|| vdyn_viz::diagram::friction_diagram(&b, &r))?;
     let explain = a.explain.then(|| {
         let mut e = Explain::default();
         explain_block(&mut e, &b, &r);

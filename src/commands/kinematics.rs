@@ -132,6 +132,8 @@ pub struct KinematicsArgs {
     /// Print each wheel's constraint as an equation.
     #[arg(long)]
     constraints: bool,
+    #[command(flatten)]
+    diagram: super::diagram::DiagramArg,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -274,7 +276,7 @@ pub fn run(a: &KinematicsArgs) -> Result<()> {
             yaw_accel: yaw_accel.as_ref().map_or(0.0, |q| q.si()),
         }),
     };
-    let report = report(&KinematicsCase {
+    let case = KinematicsCase {
         vehicle: basics.name.clone(),
         convention,
         geometry,
@@ -284,8 +286,10 @@ pub fn run(a: &KinematicsArgs) -> Result<()> {
         velocity_in_earth_axes: earth,
         trailers: chain,
         acceleration,
-    });
+    };
+    let report = report(&case);
     crate::finite::ensure_finite(&report)?;
+    a.diagram.write(|| vdyn_viz::diagram::kinematics_diagram(&case, &report))?;
     if a.json {
         return print_json(&report);
     }

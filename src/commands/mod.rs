@@ -4,6 +4,7 @@ pub mod animate;
 pub mod braking;
 pub mod demo;
 pub mod derivative;
+pub mod diagram;
 pub mod examples;
 pub mod friction;
 pub mod kinematics;

@@ -63,6 +63,8 @@ pub struct SteeringArgs {
     /// Axis convention of inputs and outputs.
     #[arg(long, value_enum, default_value = "sae")]
     convention: ConventionArg,
+    #[command(flatten)]
+    diagram: super::diagram::DiagramArg,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -136,6 +138,7 @@ pub fn run(a: &SteeringArgs) -> Result<()> {
     }
     let turn = ackermann_turn(convention, wheelbase, track, radius, k).map_err(|e| anyhow!("{e}"))?;
     let mut warnings = Vec::new();
+    let mut drawn_trailer = None;
     let trailer = match &a.trailer_length {
         None => None,
         Some(l) => {
@@ -143,6 +146,12 @@ pub fn run(a: &SteeringArgs) -> Result<()> {
             let tt = a.trailer_track.as_ref().map_or(track, Length::si);
             let h = a.hitch_behind_rear_axle.si();
             let st = steady_trailer(&turn, h, lt, tt).map_err(|e| anyhow!("--trailer-length: {e}"))?;
+            drawn_trailer = Some(vdyn_viz::diagram::SteeringTrailer {
+                hitch_behind_rear_axle: h,
+                length: lt,
+                track: tt,
+                steady: st.clone(),
+            });
             if st.axle_radius < tt / 2.0 {
                 warnings.push(format!(
                     "the trailer's inner wheel path radius {} m is inside its own half track: the turn centre lies between the trailer wheels",
@@ -199,6 +208,7 @@ pub fn run(a: &SteeringArgs) -> Result<()> {
         warnings,
     };
     crate::finite::ensure_finite(&out)?;
+    a.diagram.write(|| vdyn_viz::diagram::steering_diagram(convention, &turn, drawn_trailer.as_ref()))?;
     if a.json {
         return print_json(&out);
     }

@@ -97,6 +97,8 @@ pub struct WheelArgs {
     /// Print the equations with the numbers substituted, step by step.
     #[arg(long)]
     explain: bool,
+    #[command(flatten)]
+    diagram: super::diagram::DiagramArg,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -309,6 +311,7 @@ pub fn explain_wheel(e: &mut Explain, b: &RollingBody, s: &WheelSolution) {
 pub fn run(a: &WheelArgs) -> Result<()> {
     let b = body(a, &a.gravity.units())?;
     let s = roll(&b)?;
+    a.diagram.write(|| vdyn_viz::diagram::wheel_diagram(&b, &s))?;
     let explain = a.explain.then(|| {
         let mut e = Explain::default();
         explain_wheel(&mut e, &b, &s);

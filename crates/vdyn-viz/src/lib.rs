@@ -36,6 +36,7 @@
 pub mod charts;
 pub mod course;
 pub mod curves;
+pub mod diagram;
 pub mod player;
 pub mod plot;
 pub mod run;

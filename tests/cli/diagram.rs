@@ -1,0 +1,447 @@
+//! `--diagram`: the figures to scale of `wheel`, `friction`, `kinematics` and `steering`.
+//!
+//! Each test writes a diagram as SVG, reads its own geometry back (arrow shafts, dimension lines,
+//! markers, the scale bars and the labels) and checks it against closed forms computed here:
+//! arrow length ÷ force scale = the force, dimension line ÷ length scale = the dimension, the
+//! instant centre where −v_y/r, v_x/r puts it, the turn centre R from the centreline.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use crate::util::{fails_with, scratch, text};
+use std::path::Path;
+
+/// One part of a diagram: its class, symbol, first line (x1, y1, x2, y2), circles' centres and
+/// the text of its labels.
+#[derive(Debug, Clone)]
+struct Part {
+    class: String,
+    symbol: String,
+    line: Option<[f64; 4]>,
+    centre: Option<[f64; 2]>,
+    texts: Vec<String>,
+}
+
+impl Part {
+    fn length(&self) -> f64 {
+        let l = self.line.expect("a line");
+        (l[2] - l[0]).hypot(l[3] - l[1])
+    }
+    /// The shaft's direction from the tail to the tip, as a page angle [deg] (y down).
+    fn direction_deg(&self) -> f64 {
+        let l = self.line.expect("a line");
+        (l[3] - l[1]).atan2(l[2] - l[0]).to_degrees()
+    }
+    fn label(&self) -> &str {
+        self.texts.first().map_or("", String::as_str)
+    }
+}
+
+fn parts(svg: &str) -> Vec<Part> {
+    let doc = roxmltree::Document::parse(svg).expect("the diagram is well-formed SVG");
+    let num = |n: &roxmltree::Node, a: &str| n.attribute(a).unwrap().parse::<f64>().unwrap();
+    doc.descendants()
+        .filter(|n| n.has_tag_name("g") && n.attribute("class").is_some())
+        .map(|g| {
+            let line = g
+                .children()
+                .find(|c| c.has_tag_name("line"))
+                .map(|l| [num(&l, "x1"), num(&l, "y1"), num(&l, "x2"), num(&l, "y2")]);
+            let centre =
+                g.children().find(|c| c.has_tag_name("circle")).map(|c| [num(&c, "cx"), num(&c, "cy")]);
+            let texts = g
+                .children()
+                .filter(|c| c.has_tag_name("text"))
+                .map(|t| t.text().unwrap_or("").to_string())
+                .collect();
+            Part {
+                class: g.attribute("class").unwrap().to_string(),
+                symbol: g.attribute("data-symbol").unwrap_or("").to_string(),
+                line,
+                centre,
+                texts,
+            }
+        })
+        .collect()
+}
+
+fn part<'a>(ps: &'a [Part], class: &str, symbol: &str) -> &'a Part {
+    ps.iter()
+        .find(|p| p.class == class && p.symbol == symbol)
+        .unwrap_or_else(|| panic!("no {class} `{symbol}` in the diagram: {ps:?}"))
+}
+
+/// The number in a label: after `= ` if there is one, else at its start; `kN` is 1000 N.
+fn value(label: &str) -> f64 {
+    let rest = label.split_once("= ").map_or(label, |(_, r)| r);
+    let end = rest.find(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-')).unwrap_or(rest.len());
+    let x: f64 = rest[..end].parse().unwrap_or_else(|_| panic!("no number in `{label}`"));
+    if rest[end..].trim_start().starts_with("kN") { 1000.0 * x } else { x }
+}
+
+/// px per unit of the scale bar `symbol`.
+fn scale(ps: &[Part], symbol: &str) -> f64 {
+    let bar = part(ps, "scale", symbol);
+    bar.length() / value(bar.label())
+}
+
+/// Writes the diagram of `args` to `name` in a scratch directory and returns the SVG.
+fn draw(name: &str, args: &[&str]) -> String {
+    // One directory per figure: the tests run in parallel, and `scratch` empties its directory.
+    let dir = scratch(&format!("diagram-{name}"));
+    let path = dir.join(name);
+    let mut all: Vec<String> = args.iter().map(|s| s.to_string()).collect();
+    all.push("--diagram".into());
+    all.push(path.to_string_lossy().into_owned());
+    text(&all);
+    std::fs::read_to_string(&path).unwrap()
+}
+
+/// |a − b| within `tol` relative (or absolute below 1).
+fn close(a: f64, b: f64, tol: f64, what: &str) {
+    assert!((a - b).abs() <= tol * b.abs().max(1.0), "{what}: drawn {a}, expected {b}");
+}
+
+/// A force arrow's length ÷ the force scale and its label both give `expected` [N].
+fn force_is(ps: &[Part], symbol: &str, expected: f64) {
+    let f = part(ps, "force", symbol);
+    let per_n = scale(ps, "force");
+    // Coordinates are written to 0.01 px: well inside 0.5 % for arrows of tens of px.
+    close(f.length() / per_n, expected.abs(), 5e-3, &format!("{symbol} arrow"));
+    close(value(f.label()), expected.abs(), 5e-4, &format!("{symbol} label `{}`", f.label()));
+}
+
+#[test]
+fn wheel_pulled_at_the_rim_is_drawn_to_scale() {
+    // Lecture: a disk pulled at the top of the rim on level ground, F = +P/3 forward, N = W.
+    let (m, g, p, r) = (10.0, 9.81, 30.0, 0.3);
+    let svg = draw(
+        "wheel.svg",
+        &["wheel", "--mass", "10kg", "--radius", "0.3m", "--force", "30N", "--force-height", "0.6m"],
+    );
+    let ps = parts(&svg);
+    force_is(&ps, "W", m * g);
+    force_is(&ps, "N", m * g);
+    force_is(&ps, "F", p / 3.0);
+    force_is(&ps, "P", p);
+    // W straight down; N up; F and P forward (+x, to the right on level ground).
+    close(part(&ps, "force", "W").direction_deg(), 90.0, 1e-3, "W points down");
+    close(part(&ps, "force", "N").direction_deg(), -90.0, 1e-3, "N points up");
+    close(part(&ps, "force", "F").direction_deg(), 0.0, 1e-3, "F forward");
+    close(part(&ps, "force", "P").direction_deg(), 0.0, 1e-3, "P forward");
+    // The pull acts at the top of the rim: 2r above the contact, where N's tip is.
+    let (pl, nl) = (part(&ps, "force", "P").line.unwrap(), part(&ps, "force", "N").line.unwrap());
+    let per_m = scale(&ps, "length");
+    close((nl[3] - pl[1]) / per_m, 2.0 * r, 1e-3, "height of the pull");
+    for (sym, len) in [("r", r), ("H", 2.0 * r)] {
+        let d = part(&ps, "dimension", sym);
+        close(d.length() / per_m, len, 1e-3, &format!("dimension {sym}"));
+        close(value(d.label()), len, 1e-9, &format!("label of {sym}"));
+    }
+    assert!(!ps.iter().any(|p| p.class == "slip"), "a rolling wheel has no slip arrow");
+}
+
+#[test]
+fn wheel_sliding_down_an_incline_has_kinetic_friction_and_a_slip_arrow() {
+    // tan 45° = 1 > 3 μs = 0.6: the disk slides; F = μk N up the slope, N = m g cos α.
+    let (w, a, mu) = (10.0 * 9.81, 45f64.to_radians(), 0.2);
+    let svg = draw(
+        "wheel-slides.svg",
+        &["wheel", "--mass", "10kg", "--radius", "0.3m", "--incline", "45deg", "--mu-s", "0.2"],
+    );
+    let ps = parts(&svg);
+    force_is(&ps, "W", w);
+    force_is(&ps, "N", w * a.cos());
+    force_is(&ps, "F", mu * w * a.cos());
+    // The slope falls to the right at α: N is along the normal, F up the slope (page angle 180° + α).
+    close(part(&ps, "force", "N").direction_deg(), -45.0, 1e-3, "N along the normal");
+    close(part(&ps, "force", "F").direction_deg(), -135.0, 1e-3, "F up the slope");
+    let slip = part(&ps, "slip", "slip");
+    assert!(slip.label().contains("x > Rθ"), "{}", slip.label());
+    // The slip of the contact is down the slope, against the friction.
+    close(slip.direction_deg(), 45.0, 1e-3, "slip down the slope");
+    assert_eq!(value(part(&ps, "angle", "alpha").label()), 45.0);
+}
+
+#[test]
+fn friction_block_on_an_incline_is_drawn_to_scale() {
+    // N = W cos θ − P sin φ, T = P cos φ − W sin θ < μs N: static, F = −T.
+    let (w, p, phi, th) = (100.0, 40.0, 30f64.to_radians(), 10f64.to_radians());
+    let svg = draw(
+        "block.svg",
+        &[
+            "friction",
+            "--weight",
+            "100N",
+            "--pull",
+            "40N",
+            "--pull-angle",
+            "30deg",
+            "--incline",
+            "10deg",
+            "--mu-s",
+            "0.4",
+        ],
+    );
+    let ps = parts(&svg);
+    let n = w * th.cos() - p * phi.sin();
+    let t = p * phi.cos() - w * th.sin();
+    force_is(&ps, "W", w);
+    force_is(&ps, "N", n);
+    force_is(&ps, "F", t);
+    force_is(&ps, "P", p);
+    // The pull at φ + θ above the horizontal (up the page is a negative page angle).
+    close(part(&ps, "force", "P").direction_deg(), -40.0, 1e-3, "pull direction");
+    // Friction down the slope (the drive is up it): page angle 180° − θ.
+    close(part(&ps, "force", "F").direction_deg(), 170.0, 1e-3, "friction direction");
+    assert_eq!(value(part(&ps, "angle", "theta").label()), 10.0);
+    assert_eq!(value(part(&ps, "angle", "phi").label()), 30.0);
+}
+
+#[test]
+fn a_block_the_pull_lifts_has_no_contact_forces() {
+    // 300 N at 40° lifts a 100 N block: 300 sin 40° > 100.
+    let svg = draw(
+        "lifted.svg",
+        &["friction", "--weight", "100N", "--pull", "300N", "--pull-angle", "40deg", "--mu-s", "0.4"],
+    );
+    let ps = parts(&svg);
+    assert!(!ps.iter().any(|p| p.class == "force" && (p.symbol == "N" || p.symbol == "F")), "{ps:?}");
+    assert!(part(&ps, "marker", "lift-off").label().contains("lifts off"));
+    force_is(&ps, "P", 300.0);
+    force_is(&ps, "W", 100.0);
+}
+
+/// The bmw-320i's CG to front and rear axle and front track [m], as `kinematics` reads them.
+fn bmw() -> (f64, f64, f64) {
+    let j = crate::util::json(&["kinematics", "--vehicle", "bmw-320i", "--velocity", "1,0", "--json"]);
+    let f = |k: &str| j[k].as_f64().unwrap();
+    (f("cg_to_front_axle_m"), f("cg_to_rear_axle_m"), f("track_front_m"))
+}
+
+#[test]
+fn kinematics_rolling_turn_puts_every_axle_line_through_the_instant_centre() {
+    // A turn about a centre R = 10 m right of the rear axle (SAE): r = 0.5 rad/s, v_x = r R,
+    // v_y = b r, and each front wheel steered at atan(L / (R ∓ t/2)) rolls without side slip.
+    let (a, b, tf) = bmw();
+    let (r, big_r, l) = (0.5, 10.0, a + b);
+    let (vx, vy) = (r * big_r, b * r);
+    let left = (l / (big_r + tf / 2.0)).atan();
+    let right = (l / (big_r - tf / 2.0)).atan();
+    let svg = draw(
+        "kin.svg",
+        &[
+            "kinematics",
+            "--vehicle",
+            "bmw-320i",
+            "--velocity",
+            &format!("{vx},{vy}"),
+            "--yaw-rate",
+            &format!("{r}"),
+            "--steer",
+            &format!("{left}rad,{right}rad"),
+        ],
+    );
+    let ps = parts(&svg);
+    let per_m = scale(&ps, "length");
+    let per_mps = scale(&ps, "velocity");
+    let cg = part(&ps, "marker", "CG").centre.unwrap();
+    let ic = part(&ps, "marker", "instant-centre").centre.unwrap();
+    // SAE: x to the right, y down the page. The instant centre at (−v_y/r, v_x/r) = (−b, R).
+    close((ic[0] - cg[0]) / per_m, -b, 2e-3, "instant centre x");
+    close((ic[1] - cg[1]) / per_m, big_r, 2e-3, "instant centre y");
+    for name in ["front_left", "front_right", "rear_left", "rear_right"] {
+        let axle = part(&ps, "axle-line", name).line.unwrap();
+        // The instant centre lies on the wheel's axle line.
+        let (dx, dy) = (axle[2] - axle[0], axle[3] - axle[1]);
+        let off = ((ic[0] - axle[0]) * dy - (ic[1] - axle[1]) * dx).abs() / dx.hypot(dy);
+        assert!(off < 0.5, "{name}: the instant centre is {off} px off the axle line");
+        // Its speed is r × its distance from the instant centre.
+        let vel = part(&ps, "velocity", name);
+        let l = vel.line.unwrap();
+        let dist = ((l[0] - ic[0]) / per_m).hypot((l[1] - ic[1]) / per_m);
+        close(vel.length() / per_mps, r * dist, 5e-3, &format!("{name} speed"));
+        close(value(vel.label()), r * dist, 2e-3, &format!("{name} label `{}`", vel.label()));
+        assert!(vel.label().ends_with("α = 0°"), "{name} rolls without slip: {}", vel.label());
+        // Perpendicular to the radius from the instant centre.
+        let dot = (l[2] - l[0]) * (l[0] - ic[0]) + (l[3] - l[1]) * (l[1] - ic[1]);
+        assert!(dot.abs() / (vel.length() * dist * per_m) < 2e-3, "{name} not perpendicular to its radius");
+    }
+    assert!(svg.contains("Every wheel rolls without side slip"));
+}
+
+#[test]
+fn kinematics_with_side_slip_says_the_axle_lines_do_not_meet() {
+    let svg = draw(
+        "kin-slip.svg",
+        &[
+            "kinematics",
+            "--vehicle",
+            "bmw-320i",
+            "--velocity",
+            "5,0.6",
+            "--yaw-rate",
+            "0.4",
+            "--steer",
+            "18deg",
+        ],
+    );
+    let ps = parts(&svg);
+    assert!(svg.contains("do not meet in one point: side slip"), "{svg}");
+    // The body's instant centre is still drawn, at (−v_y/r, v_x/r) = (−1.5, 12.5) m.
+    let per_m = scale(&ps, "length");
+    let cg = part(&ps, "marker", "CG").centre.unwrap();
+    let ic = part(&ps, "marker", "instant-centre").centre.unwrap();
+    close((ic[0] - cg[0]) / per_m, -1.5, 2e-3, "instant centre x");
+    close((ic[1] - cg[1]) / per_m, 12.5, 2e-3, "instant centre y");
+    // ISO draws y up the page: the same motion in ISO axes mirrors the drawing.
+    let iso = draw(
+        "kin-iso.svg",
+        &[
+            "kinematics",
+            "--vehicle",
+            "bmw-320i",
+            "--velocity",
+            "5,-0.6",
+            "--yaw-rate=-0.4",
+            "--steer=-18deg",
+            "--convention",
+            "iso",
+        ],
+    );
+    let ps = parts(&iso);
+    let per_m = scale(&ps, "length");
+    let cg = part(&ps, "marker", "CG").centre.unwrap();
+    let ic = part(&ps, "marker", "instant-centre").centre.unwrap();
+    close((ic[1] - cg[1]) / per_m, 12.5, 2e-3, "ISO: the same centre, down the page");
+}
+
+#[test]
+fn kinematics_trailer_is_drawn_on_its_hitch() {
+    let svg = draw(
+        "kin-trailer.svg",
+        &[
+            "kinematics",
+            "--vehicle",
+            "bmw-320i",
+            "--velocity",
+            "15,0",
+            "--yaw-rate",
+            "0.1",
+            "--steer",
+            "3deg",
+            "--trailer-length",
+            "8m",
+            "--hitch-behind-cg",
+            "2m",
+            "--trailer-track",
+            "2m",
+            "--hitch-angle",
+            "10deg",
+        ],
+    );
+    let ps = parts(&svg);
+    let per_m = scale(&ps, "length");
+    let cg = part(&ps, "marker", "CG").centre.unwrap();
+    let hitch = part(&ps, "marker", "hitch").centre.unwrap();
+    close((hitch[0] - cg[0]) / per_m, -2.0, 2e-3, "hitch behind the CG");
+    // The trailer wheels' centres: 8 m behind the hitch along the trailer, turned 10° clockwise.
+    let g = 10f64.to_radians();
+    for (name, side) in [("trailer_left", -1.0), ("trailer_right", 1.0)] {
+        let l = part(&ps, "velocity", name).line.unwrap();
+        let (x, y) = (-8.0 * g.cos() - side * 1.0 * g.sin(), -8.0 * g.sin() + side * 1.0 * g.cos());
+        close((l[0] - hitch[0]) / per_m, x, 3e-3, &format!("{name} x"));
+        close((l[1] - hitch[1]) / per_m, y, 3e-3, &format!("{name} y"));
+    }
+}
+
+#[test]
+fn steering_draws_the_turn_centre_the_angles_and_the_off_tracking() {
+    let (l, t, r, lt) = (2.7, 1.5, 12.0, 8.0);
+    let svg = draw(
+        "steer.svg",
+        &["steering", "--wheelbase", "2.7m", "--track", "1.5m", "--radius", "12m", "--trailer-length", "8m"],
+    );
+    let ps = parts(&svg);
+    let per_m = scale(&ps, "length");
+    let dim = part(&ps, "dimension", "R");
+    close(dim.length() / per_m, r, 1e-3, "R");
+    close(value(dim.label()), r, 1e-9, "R label");
+    // Ackermann: δ_i = atan(L/(R − t/2)), δ_o = atan(L/(R + t/2)).
+    close(value(part(&ps, "angle", "δ_i").label()), (l / (r - t / 2.0)).atan().to_degrees(), 5e-4, "δ_i");
+    close(value(part(&ps, "angle", "δ_o").label()), (l / (r + t / 2.0)).atan().to_degrees(), 5e-4, "δ_o");
+    // Each ray from the turn centre to a front wheel is its path radius √(L² + (R ∓ t/2)²).
+    let c = part(&ps, "marker", "turn-centre").centre.unwrap();
+    for (name, y) in [("front_left", r + t / 2.0), ("front_right", r - t / 2.0), ("rear_left", r + t / 2.0)] {
+        let ray = part(&ps, "ray", name);
+        let x = if name.starts_with("front") { l } else { 0.0 };
+        close(ray.length() / per_m, x.hypot(y), 1e-3, &format!("{name} path radius"));
+        let line = ray.line.unwrap();
+        assert!((line[0] - c[0]).hypot(line[1] - c[1]) < 0.02, "{name}: the ray starts at the turn centre");
+    }
+    // Hitch on the rear axle: the trailer axle runs at √(R² − l_t²); off-tracking R − that.
+    let off = part(&ps, "dimension", "off-tracking");
+    let expected = r - (r * r - lt * lt).sqrt();
+    close(off.length() / per_m, expected, 2e-3, "off-tracking");
+    close(value(off.label()), expected, 5e-4, "off-tracking label");
+}
+
+#[test]
+fn diagrams_as_png_decode_and_have_ink() {
+    let dir = scratch("diagram-png");
+    for (name, args) in [
+        ("wheel.png", vec!["wheel", "--mass", "10kg", "--radius", "0.3m", "--force", "30N", "--torque", "2"]),
+        (
+            "block.png",
+            vec!["friction", "--weight", "100N", "--pull", "50N", "--mu-s", "0.4", "--mu-k", "0.3"],
+        ),
+        ("kin.png", vec!["kinematics", "--vehicle", "bmw-320i", "--velocity", "20,0.5", "--yaw-rate", "0.2"]),
+        (
+            "steer.PNG",
+            vec![
+                "steering",
+                "--wheelbase",
+                "2.7m",
+                "--track",
+                "1.5m",
+                "--radius=-9m",
+                "--rear-steer-ratio",
+                "-0.3",
+            ],
+        ),
+    ] {
+        let path = dir.join(name);
+        let mut all: Vec<String> = args.iter().map(|s| s.to_string()).collect();
+        all.extend(["--diagram".to_string(), path.to_string_lossy().into_owned()]);
+        text(&all);
+        let (w, h, dark) = png_ink(&path);
+        assert!(w > 300 && h > 200, "{name}: {w}x{h}");
+        assert!(dark > (w * h) as usize / 400, "{name}: only {dark} dark pixels");
+    }
+}
+
+/// Width, height and the number of dark pixels of a PNG.
+pub fn png_ink(path: &Path) -> (u32, u32, usize) {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    let channels = info.color_type.samples();
+    let dark = buf[..info.buffer_size()]
+        .chunks(channels)
+        .filter(|p| p.iter().take(3).map(|&c| u32::from(c)).sum::<u32>() < 300)
+        .count();
+    (info.width, info.height, dark)
+}
+
+#[test]
+fn bad_diagram_paths_are_one_line_errors() {
+    let base = ["wheel", "--mass", "10kg", "--radius", "0.3m", "--diagram"];
+    let with = |p: &str| {
+        base.iter().map(|s| s.to_string()).chain(std::iter::once(p.to_string())).collect::<Vec<_>>()
+    };
+    fails_with(&with("figure.pdf"), &["--diagram", "figure.pdf", ".svg or .png"]);
+    fails_with(&with("no-such-dir/figure.svg"), &["--diagram", "no-such-dir"]);
+    let dir = scratch("diagram-bad");
+    let target = dir.join("a-directory.svg");
+    std::fs::create_dir_all(&target).unwrap();
+    fails_with(&with(&target.to_string_lossy()), &["--diagram", "a-directory.svg"]);
+}
