@@ -43,7 +43,7 @@ fn chromium() -> Option<PathBuf> {
 
 /// The browser, or a failure that says why there is none (the build script found one, or runs
 /// in CI, or the test was asked for with `--include-ignored`).
-fn browser() -> PathBuf {
+pub(crate) fn browser() -> PathBuf {
     chromium().unwrap_or_else(|| {
         panic!(
             "chromium is not installed, so the browser test cannot run: install it (`apt-get install \

@@ -445,3 +445,112 @@ fn bad_diagram_paths_are_one_line_errors() {
     std::fs::create_dir_all(&target).unwrap();
     fails_with(&with(&target.to_string_lossy()), &["--diagram", "a-directory.svg"]);
 }
+
+/// The diagram of every command that draws one, as `(file name, arguments)`.
+fn every_diagram() -> Vec<(&'static str, Vec<&'static str>)> {
+    vec![
+        (
+            "wheel.svg",
+            vec![
+                "wheel",
+                "--mass",
+                "10kg",
+                "--radius",
+                "0.3m",
+                "--incline",
+                "20deg",
+                "--force",
+                "30N",
+                "--torque",
+                "2",
+            ],
+        ),
+        (
+            "friction.svg",
+            vec![
+                "friction",
+                "--weight",
+                "100N",
+                "--pull",
+                "80N",
+                "--pull-angle",
+                "20deg",
+                "--incline",
+                "10deg",
+                "--mu-s",
+                "0.4",
+            ],
+        ),
+        (
+            "kinematics.svg",
+            vec![
+                "kinematics",
+                "--vehicle",
+                "bmw-320i",
+                "--velocity",
+                "5,0.6",
+                "--yaw-rate",
+                "0.4",
+                "--steer",
+                "18deg",
+            ],
+        ),
+        (
+            "steering.svg",
+            vec![
+                "steering",
+                "--wheelbase",
+                "2.7m",
+                "--track",
+                "1.5m",
+                "--radius",
+                "12m",
+                "--trailer-length",
+                "8m",
+            ],
+        ),
+    ]
+}
+
+#[test]
+#[cfg_attr(
+    not(vdyn_chromium),
+    ignore = "chromium not found (apt-get install chromium, or set VDYN_CHROMIUM)"
+)]
+fn browser_renders_every_diagram() {
+    use std::process::Stdio;
+    use std::time::Duration;
+    use wait_timeout::ChildExt;
+    let browser = crate::browser::browser();
+    let dir = scratch("diagram-browser");
+    for (name, args) in every_diagram() {
+        let svg_path = dir.join(name);
+        let mut all: Vec<String> = args.iter().map(|s| s.to_string()).collect();
+        all.extend(["--diagram".to_string(), svg_path.to_string_lossy().into_owned()]);
+        text(&all);
+        let shot = dir.join(format!("{name}.png"));
+        let mut child = std::process::Command::new(&browser)
+            .args(["--headless", "--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-sync"])
+            .args(["--disable-background-networking", "--disable-component-update", "--hide-scrollbars"])
+            .arg("--window-size=1200,1000")
+            .arg(format!("--user-data-dir={}", dir.join(format!("profile-{name}")).display()))
+            .arg(format!("--screenshot={}", shot.display()))
+            .arg(format!("file://{}", svg_path.display()))
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("chromium starts");
+        match child.wait_timeout(Duration::from_secs(60)).unwrap() {
+            Some(status) => assert!(status.success(), "chromium exited with {status} on {name}"),
+            None => {
+                let _ = child.kill();
+                let _ = child.wait();
+                panic!("chromium did not finish within 60 s on {name}");
+            }
+        }
+        // Not blank: the outlines, arrows and labels leave dark ink.
+        let (w, h, dark) = png_ink(&shot);
+        assert!(dark > (w * h) as usize / 500, "{name}: the browser drew only {dark} dark pixels of {w}x{h}");
+    }
+}
