@@ -307,7 +307,8 @@ fn wheels_error(w: &Bound<'_, PyAny>) -> PyErr {
 /// `max_accel_awd_g` (forward), `max_decel_front_brakes_g`, `max_decel_rear_brakes_g`,
 /// `max_decel_all_brakes_g` (rearward), `tip_decel_g` (the rear axle unloads),
 /// `tip_accel_g` (the front axle unloads), `tips_at_rest`, and `at_limits` with each limit's
-/// `value_g`, `accel_mps2`, `front_axle_n`, `rear_axle_n` and `limited_by` (`traction` or
+/// `value_g`, `accel_mps2`, `front_axle_n`, `rear_axle_n`, `front_ground_n`, `rear_ground_n`
+/// (the ground force along the ground at each axle, + forward) and `limited_by` (`traction` or
 /// `tipping`).
 #[pyfunction]
 #[pyo3(signature = (

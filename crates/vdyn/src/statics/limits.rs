@@ -63,6 +63,11 @@ pub struct Limit {
     pub front_axle_n: f64,
     /// Rear axle load at the limit [N].
     pub rear_axle_n: f64,
+    /// Ground force along the ground at the front axle at the limit [N] (+ forward): friction
+    /// μ W_f on a braked or driven axle at its friction limit, rolling resistance on a free one.
+    pub front_ground_n: f64,
+    /// Ground force along the ground at the rear axle at the limit [N] (+ forward).
+    pub rear_ground_n: f64,
     /// Friction or tipping.
     pub limited_by: LimitedBy,
 }
@@ -195,6 +200,8 @@ fn limit(s: &PlanarSolution, gravity: f64, decel: bool, by: LimitedBy) -> Limit 
         accel_mps2: s.accel,
         front_axle_n: s.normal_loads.first().copied().unwrap_or(f64::NAN),
         rear_axle_n: s.normal_loads.get(1).copied().unwrap_or(f64::NAN),
+        front_ground_n: s.tangential_forces.first().copied().unwrap_or(f64::NAN),
+        rear_ground_n: s.tangential_forces.get(1).copied().unwrap_or(f64::NAN),
         limited_by: by,
     }
 }
@@ -391,6 +398,21 @@ mod tests {
             // Tipping backward: W_f = 0 ⇒ M a h = K.
             prop_assert!((r.at_limits.tip_accel.unwrap().accel_mps2 - k / (m * h)).abs() < 1e-9);
         }
+    }
+
+    #[test]
+    fn ground_forces_at_the_braking_limit_are_mu_times_the_axle_loads() {
+        // Level, no external loads: all-wheel braking at μ g with F = −μ W on each axle, and the
+        // two sum to M a_x (ΣFx).
+        let (m, g, mu) = (1200.0, 9.81, 0.8);
+        let r = limits(m, g, 1.2, 1.4, 0.5, mu, Grade::level()).unwrap();
+        let l = r.at_limits.max_decel_all_brakes;
+        assert!((l.front_ground_n + mu * l.front_axle_n).abs() < 1e-9);
+        assert!((l.rear_ground_n + mu * l.rear_axle_n).abs() < 1e-9);
+        assert!((l.front_ground_n + l.rear_ground_n - m * l.accel_mps2).abs() < 1e-9);
+        // Rear-wheel drive: the free front axle carries no ground force.
+        let d = r.at_limits.max_accel_rwd;
+        assert!(d.front_ground_n.abs() < 1e-9 && (d.rear_ground_n - mu * d.rear_axle_n).abs() < 1e-9);
     }
 
     #[test]
