@@ -73,6 +73,8 @@ pub struct LimitsArgs {
     /// Print the equations with the numbers substituted, step by step.
     #[arg(long)]
     explain: bool,
+    #[command(flatten)]
+    diagram: super::diagram::DiagramArg,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -142,6 +144,7 @@ pub fn run(a: &LimitsArgs) -> Result<()> {
     };
     let plain = extra == LimitLoads::default();
     let r = limits_with(mass, g, b, c, h, mu, grade, &extra)?;
+    a.diagram.write(|| vdyn_viz::diagram::limits_diagram(mass, g, b, c, h, mu, grade.angle, &extra, &r))?;
     let d = &r.at_limits;
     let cases: Vec<(&str, &str, Option<&Limit>, ContactLaw, ContactLaw)> = {
         use ContactLaw::{FreeRolling as T, LiftedOff as O};

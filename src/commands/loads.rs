@@ -80,6 +80,8 @@ pub struct LoadsArgs {
     /// Print the equations with the numbers substituted, step by step.
     #[arg(long)]
     explain: bool,
+    #[command(flatten)]
+    diagram: super::diagram::DiagramArg,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -124,6 +126,7 @@ fn reject_two_axle_options(a: &LoadsArgs) -> Result<()> {
 }
 
 fn run_wheels(a: &LoadsArgs, units: &UnitContext) -> Result<()> {
+    a.diagram.refuse("with --wheel (the diagram is the two-axle free-body diagram)")?;
     reject_two_axle_options(a)?;
     if a.wheels.len() < 3 {
         bail!(
@@ -253,6 +256,7 @@ pub fn run(a: &LoadsArgs) -> Result<()> {
         hitch_behind_rear: len("--hitch-behind-rear", &a.hitch_behind_rear, hitch_z != 0.0)?,
     };
     let r = axle_loads(&case)?;
+    a.diagram.write(|| vdyn_viz::diagram::loads_diagram(&case, &r))?;
     let explain = a.explain.then(|| {
         let mut e = Explain::default();
         let p = case.problem();

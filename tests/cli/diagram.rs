@@ -1,4 +1,5 @@
-//! `--diagram`: the figures to scale of `wheel`, `friction`, `kinematics` and `steering`.
+//! `--diagram`: the figures to scale of `wheel`, `friction`, `kinematics`, `steering`, `loads`
+//! and `limits`.
 //!
 //! Each test writes a diagram as SVG, reads its own geometry back (arrow shafts, dimension lines,
 //! markers, the scale bars and the labels) and checks it against closed forms computed here:
@@ -553,4 +554,156 @@ fn browser_renders_every_diagram() {
         let (w, h, dark) = png_ink(&shot);
         assert!(dark > (w * h) as usize / 500, "{name}: the browser drew only {dark} dark pixels of {w}x{h}");
     }
+}
+
+#[test]
+fn loads_free_body_diagram_is_gillespie_2_3_and_2_4_to_scale() {
+    // Level ground, a_x = 0.3 g, drag D_A at h_a and a trailer's pull R_hx at h_h, its weight
+    // R_hz d_h behind the rear axle (Gillespie eqs. 2-3, 2-4).
+    let (m, g, l, b, h) = (1500.0, 9.81, 2.7, 1.2, 0.55);
+    let c = l - b;
+    let (ax, da, ha, rx, rz, hh, dh) = (0.3 * g, 800.0, 0.6, 2000.0, 500.0, 0.5, 1.0);
+    let w = m * g;
+    let wf = (w * c - rx * hh - rz * dh - m * ax * h - da * ha) / l;
+    let wr = (w * b + rx * hh + rz * (dh + l) + m * ax * h + da * ha) / l;
+    let svg = draw(
+        "loads.svg",
+        &[
+            "loads",
+            "--mass",
+            "1500kg",
+            "--wheelbase",
+            "2.7m",
+            "--cg-to-front",
+            "1.2m",
+            "--cg-height",
+            "0.55m",
+            "--ax",
+            "0.3g",
+            "--drag",
+            "800N",
+            "--drag-height",
+            "0.6m",
+            "--hitch-x",
+            "2000N",
+            "--hitch-z",
+            "500N",
+            "--hitch-height",
+            "0.5m",
+            "--hitch-behind-rear",
+            "1m",
+        ],
+    );
+    let ps = parts(&svg);
+    force_is(&ps, "W", w);
+    force_is(&ps, "W_f", wf);
+    force_is(&ps, "W_r", wr);
+    force_is(&ps, "Ma", m * ax);
+    force_is(&ps, "D_A", da);
+    force_is(&ps, "R_hx", rx);
+    force_is(&ps, "R_hz", rz);
+    // ΣFx: the ground's total force drives the acceleration against drag and the pull.
+    force_is(&ps, "F_x", m * ax + da + rx);
+    close(part(&ps, "force", "F_x").direction_deg(), 0.0, 1e-3, "F_x forward");
+    close(part(&ps, "force", "D_A").direction_deg(), 180.0, 1e-3, "drag rearward");
+    close(part(&ps, "force", "Ma").direction_deg(), 180.0, 1e-3, "inertia against a_x");
+    let per_m = scale(&ps, "length");
+    for (sym, len) in [("b", b), ("c", c), ("L", l), ("h", h), ("h_a", ha), ("h_h", hh), ("d_h", dh)] {
+        let d = part(&ps, "dimension", sym);
+        close(d.length() / per_m, len, 2e-3, &format!("dimension {sym}"));
+        close(value(d.label()), len, 1e-9, &format!("label of {sym}"));
+    }
+    // The drag acts h_a above the ground at the front; W_f and W_r stand at the contacts, L apart.
+    let (fl, rl) = (part(&ps, "force", "W_f").line.unwrap(), part(&ps, "force", "W_r").line.unwrap());
+    close((fl[2] - rl[2]) / per_m, l, 2e-3, "contacts L apart");
+    let dl = part(&ps, "force", "D_A").line.unwrap();
+    close((fl[3] - dl[3]) / per_m, ha, 2e-3, "drag height");
+}
+
+#[test]
+fn loads_that_pitch_over_draw_the_axle_off_the_ground_without_loads() {
+    // Braking beyond g b/h = 2.18 g lifts the rear axle: 2.5 g.
+    let svg = draw(
+        "pitch.svg",
+        &[
+            "loads",
+            "--mass",
+            "1500kg",
+            "--wheelbase",
+            "2.7m",
+            "--cg-to-front",
+            "1.2m",
+            "--cg-height",
+            "0.55m",
+            "--ax=-2.5g",
+        ],
+    );
+    let ps = parts(&svg);
+    assert!(!ps.iter().any(|p| p.class == "force" && (p.symbol == "W_f" || p.symbol == "W_r")), "{ps:?}");
+    assert!(part(&ps, "marker", "lift-off-rear").label().contains("rear lifts off"));
+    // The lift-off begins at a_x = −g b/h.
+    let want = format!("a_x = {} g", vdyn_num(-1.2 / 0.55));
+    assert!(svg.contains(&want), "`{want}` not in the notes");
+}
+
+/// Four significant figures, as the figures print numbers.
+fn vdyn_num(x: f64) -> String {
+    let digits = (3 - x.abs().log10().floor() as i32).clamp(0, 6) as usize;
+    let s = format!("{x:.digits$}");
+    if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s }
+}
+
+#[test]
+fn limits_diagram_is_the_all_wheel_braking_limit() {
+    // Level, no external loads: decel μ g; W_f = (W c + M μ g h)/L; each axle brakes with μ W.
+    let (m, g, l, b, h, mu) = (1500.0, 9.81, 2.7, 1.2, 0.55, 0.9);
+    let c = l - b;
+    let w = m * g;
+    let wf = (w * c + m * mu * g * h) / l;
+    let wr = w - wf;
+    let svg = draw(
+        "limits.svg",
+        &[
+            "limits",
+            "--mass",
+            "1500kg",
+            "--wheelbase",
+            "2.7m",
+            "--cg-to-front",
+            "1.2m",
+            "--cg-height",
+            "0.55m",
+            "--mu",
+            "0.9",
+        ],
+    );
+    let ps = parts(&svg);
+    force_is(&ps, "W", w);
+    force_is(&ps, "W_f", wf);
+    force_is(&ps, "W_r", wr);
+    force_is(&ps, "F_xf", mu * wf);
+    force_is(&ps, "F_xr", mu * wr);
+    force_is(&ps, "Ma", m * mu * g);
+    close(part(&ps, "force", "F_xf").direction_deg().abs(), 180.0, 1e-3, "braking force rearward");
+    close(part(&ps, "force", "Ma").direction_deg(), 0.0, 1e-3, "inertia forward when braking");
+    assert!(svg.contains("braking on all wheels, 0.9 g"), "title");
+}
+
+#[test]
+fn loads_with_wheels_refuses_a_diagram() {
+    fails_with(
+        &[
+            "loads",
+            "--weight",
+            "3000N",
+            "--wheel",
+            "1,-0.05",
+            "--wheel",
+            "-0.8,0.55",
+            "--wheel=-0.8,-0.65",
+            "--diagram",
+            "x.svg",
+        ],
+        &["--diagram", "x.svg", "--wheel"],
+    );
 }

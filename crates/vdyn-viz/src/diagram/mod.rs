@@ -1,5 +1,6 @@
 //! Diagrams to scale for the lecture's figures (ME5670 1–2; Gillespie ch. 1–2; Karnopp &
-//! Margolis): free-body diagrams of the wheel and the pulled block, the wheel-centre velocities
+//! Margolis): free-body diagrams of the wheel, the pulled block and the two-axle vehicle (`loads`,
+//! `limits`), the wheel-centre velocities
 //! of `vdyn kinematics` with the instant centre, and the steering geometry of `vdyn steering`.
 //!
 //! Each function takes the library's inputs and result structs and returns a [`Figure`], which
@@ -12,7 +13,9 @@
 pub mod canvas;
 pub mod plan;
 pub mod statics;
+pub mod vehicle;
 
 pub use canvas::Figure;
 pub use plan::{SteeringTrailer, kinematics_diagram, steering_diagram};
 pub use statics::{friction_diagram, wheel_diagram};
+pub use vehicle::{limits_diagram, loads_diagram};
