@@ -475,7 +475,7 @@ impl Scene {
             let w = text_width(p.size, &p.text) + 6.0;
             let h = p.size * 1.15 + 4.0;
             let mut best: Option<(usize, P)> = None;
-            'search: for gap in [5.0, 14.0, 26.0, 42.0, 64.0] {
+            'search: for gap in [8.0, 16.0, 28.0, 44.0, 66.0] {
                 for k in [0.0, 0.4, -0.4, 0.8, -0.8, 1.25, -1.25, 1.7, -1.7, 2.3, -2.3, std::f64::consts::PI]
                 {
                     let d = rot(p.dir, k);

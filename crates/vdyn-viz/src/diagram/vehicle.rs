@@ -261,9 +261,8 @@ fn side(sc: &mut Scene, s: &Side, origin: P, px_per_n: f64, k: f64) -> f64 {
     sc.dimension("c", t.p(-c, 0.0), t.p(0.0, 0.0), off, &format!("c = {} m", num(c)));
     sc.dimension("b", t.p(0.0, 0.0), t.p(b, 0.0), off, &format!("b = {} m", num(b)));
     sc.dimension("L", t.p(-c, 0.0), t.p(b, 0.0), off + 36.0, &format!("L = {} m", num(l)));
-    sc.dimension("h", t.p(xr - 0.12 * l, 0.0), t.p(xr - 0.12 * l, h), -20.0, &format!("h = {} m", num(h)));
-    let guide = sc.group("", "");
-    sc.line(guide, t.p(xr - 0.14 * l, h), cg, GREY, 0.8, 4.0);
+    // h beside the weight's line of action, between the CG and the ground.
+    sc.dimension("h", t.p(0.0, 0.0), t.p(0.0, h), -0.2 * c * k, &format!("h = {} m", num(h)));
     [g0[1], g1[1], t.p(-c, 0.0)[1] + off + 56.0, t.p(b, 0.0)[1] + off + 56.0]
         .into_iter()
         .fold(f64::NEG_INFINITY, f64::max)
