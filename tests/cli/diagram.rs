@@ -550,6 +550,7 @@ fn browser_renders_every_diagram() {
                 panic!("chromium did not finish within 60 s on {name}");
             }
         }
+        let _ = std::fs::remove_dir_all(dir.join(format!("profile-{name}")));
         // Not blank: the outlines, arrows and labels leave dark ink.
         let (w, h, dark) = png_ink(&shot);
         assert!(dark > (w * h) as usize / 500, "{name}: the browser drew only {dark} dark pixels of {w}x{h}");

@@ -588,7 +588,7 @@ fn translate(s: &mut Shape, d: P) {
     }
 }
 
-fn text_box(it: &Item) -> Option<[f64; 4]> {
+pub(crate) fn text_box(it: &Item) -> Option<[f64; 4]> {
     if let Shape::Text { p, text, size, anchor } = &it.shape {
         let w = text_width(*size, text);
         let x = match anchor {
@@ -619,7 +619,7 @@ fn bounds(it: &Item) -> [f64; 4] {
     }
 }
 
-fn overlap(a: &[f64; 4], b: &[f64; 4]) -> bool {
+pub(crate) fn overlap(a: &[f64; 4], b: &[f64; 4]) -> bool {
     a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3]
 }
 

@@ -351,7 +351,7 @@ fn braking_limit(r: &Limits) -> (&Limit, &'static str) {
 /// The free-body diagram of `vdyn limits` at the all-wheel braking limit (Gillespie ch. 2):
 /// the axle loads and ground forces there (friction μ·W at each braked axle when friction limits
 /// it); an axle the limit unloads (tipping) is drawn off the ground. `b`, `c`, `h` [m] as in
-/// [`vdyn::statics::limits`], `grade` [rad] uphill positive.
+/// [`vdyn::statics::limits()`], `grade` [rad] uphill positive.
 #[allow(clippy::too_many_arguments, reason = "the vehicle, surface and loads of `limits`")]
 pub fn limits_diagram(
     mass: f64,
