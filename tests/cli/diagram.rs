@@ -708,3 +708,30 @@ fn loads_with_wheels_refuses_a_diagram() {
         &["--diagram", "x.svg", "--wheel"],
     );
 }
+
+#[test]
+fn limits_diagram_at_a_tipping_limit_lifts_the_rear_axle() {
+    // b/h = 0.5 < μ = 0.9: braking tips forward at 0.5 g; the front carries W and all of M a_x.
+    let (m, g) = (1000.0, 9.81);
+    let svg = draw(
+        "tipping.svg",
+        &[
+            "limits",
+            "--mass",
+            "1000kg",
+            "--wheelbase",
+            "2.5m",
+            "--cg-to-front",
+            "0.5m",
+            "--cg-height",
+            "1m",
+            "--mu",
+            "0.9",
+        ],
+    );
+    let ps = parts(&svg);
+    force_is(&ps, "W_f", m * g);
+    force_is(&ps, "F_xf", 0.5 * m * g);
+    assert!(!ps.iter().any(|p| p.class == "force" && (p.symbol == "W_r" || p.symbol == "F_xr")), "{ps:?}");
+    assert!(part(&ps, "marker", "lift-off-rear").label().contains("rear lifts off"));
+}

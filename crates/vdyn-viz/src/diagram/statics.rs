@@ -91,8 +91,8 @@ pub fn wheel_diagram(b: &RollingBody, s: &WheelSolution) -> Figure {
     );
     if s.friction_n != 0.0 {
         let f = s.friction_n;
-        // Drawn just below the ground line, which would hide it.
-        let at = v::sub(c, v::mul(n, 6.0));
+        // Drawn below the ground line, which would hide it, and below the head of N.
+        let at = v::sub(c, v::mul(n, 15.0));
         sc.arrow(
             "force",
             "F",
@@ -123,7 +123,7 @@ pub fn wheel_diagram(b: &RollingBody, s: &WheelSolution) -> Figure {
     if !s.rolls_without_slip {
         // The contact point slides against the friction on the wheel.
         let dir = v::mul(t, -s.friction_n.signum());
-        let start = v::sub(c, v::mul(n, 26.0));
+        let start = v::sub(c, v::mul(n, 36.0));
         let words = if s.x_m > s.r_theta_m { "contact slides: x > Rθ" } else { "contact slides: x < Rθ" };
         sc.arrow("slip", "slip", start, v::add(start, v::mul(dir, 70.0)), ORANGE, words, false);
     }
@@ -211,8 +211,8 @@ pub fn friction_diagram(b: &FrictionBlock, r: &FrictionResult) -> Figure {
             true,
         );
         if f != 0.0 {
-            // Drawn just below the floor line, which would hide it.
-            let at = v::sub(c, v::mul(n, 6.0));
+            // Drawn below the floor line, which would hide it, and below the head of N.
+            let at = v::sub(c, v::mul(n, 15.0));
             sc.arrow(
                 "force",
                 "F",

@@ -159,7 +159,7 @@ fn side(sc: &mut Scene, s: &Side, origin: P, px_per_n: f64, k: f64) -> f64 {
         }
     }
     let fwd = t.d(1.0, 0.0);
-    let below = v::mul(up, -6.0);
+    let below = v::mul(up, -15.0);
     let ground_forces: Vec<(&str, f64, f64)> = match s.ground {
         Ground::Total(f) => vec![("F_x", 0.0, f)],
         Ground::PerAxle(f, r) => vec![("F_xf", b, f), ("F_xr", -c, r)],

@@ -64,7 +64,8 @@ pub struct Limit {
     /// Rear axle load at the limit [N].
     pub rear_axle_n: f64,
     /// Ground force along the ground at the front axle at the limit [N] (+ forward): friction
-    /// μ W_f on a braked or driven axle at its friction limit, rolling resistance on a free one.
+    /// μ W_f on a braked or driven axle at its friction limit, rolling resistance on a free one;
+    /// at a tipping limit the whole ground force the motion needs, on the axle still loaded.
     pub front_ground_n: f64,
     /// Ground force along the ground at the rear axle at the limit [N] (+ forward).
     pub rear_ground_n: f64,
@@ -195,13 +196,21 @@ fn problem(
 
 fn limit(s: &PlanarSolution, gravity: f64, decel: bool, by: LimitedBy) -> Limit {
     let g = if decel { -s.accel / gravity } else { s.accel / gravity };
+    let (front, rear) = (
+        s.tangential_forces.first().copied().unwrap_or(f64::NAN),
+        s.tangential_forces.get(1).copied().unwrap_or(f64::NAN),
+    );
+    // A tipping limit lumps the ground force the motion needs: it acts at the axle still on the
+    // ground (the other is unloaded).
+    let front_carries =
+        s.normal_loads.first().copied().unwrap_or(0.0) >= s.normal_loads.get(1).copied().unwrap_or(0.0);
     Limit {
         value_g: g,
         accel_mps2: s.accel,
         front_axle_n: s.normal_loads.first().copied().unwrap_or(f64::NAN),
         rear_axle_n: s.normal_loads.get(1).copied().unwrap_or(f64::NAN),
-        front_ground_n: s.tangential_forces.first().copied().unwrap_or(f64::NAN),
-        rear_ground_n: s.tangential_forces.get(1).copied().unwrap_or(f64::NAN),
+        front_ground_n: front + if front_carries { s.lumped_traction } else { 0.0 },
+        rear_ground_n: rear + if front_carries { 0.0 } else { s.lumped_traction },
         limited_by: by,
     }
 }
@@ -410,6 +419,10 @@ mod tests {
         assert!((l.front_ground_n + mu * l.front_axle_n).abs() < 1e-9);
         assert!((l.rear_ground_n + mu * l.rear_axle_n).abs() < 1e-9);
         assert!((l.front_ground_n + l.rear_ground_n - m * l.accel_mps2).abs() < 1e-9);
+        // Tipping: braking beyond b/h = 0.5 < μ unloads the rear; the front takes all of M a_x.
+        let t = limits(m, g, 0.5, 2.0, 1.0, mu, Grade::level()).unwrap().at_limits.max_decel_all_brakes;
+        assert_eq!(t.limited_by, LimitedBy::Tipping);
+        assert!((t.front_ground_n - m * t.accel_mps2).abs() < 1e-9 && t.rear_ground_n == 0.0);
         // Rear-wheel drive: the free front axle carries no ground force.
         let d = r.at_limits.max_accel_rwd;
         assert!(d.front_ground_n.abs() < 1e-9 && (d.rear_ground_n - mu * d.rear_axle_n).abs() < 1e-9);
