@@ -229,6 +229,11 @@ pub fn kinematics_diagram(case: &KinematicsCase, rep: &KinematicsReport) -> Figu
         let speed = w.vel[0].hypot(w.vel[1]);
         let slip = w.slip.map_or(String::new(), |s| format!(", α = {}°", num(s)));
         let colour = if w.holds { GREEN } else { ORANGE };
+        // The wheel's heading, dashed, as long as its velocity arrow: the slip angle α lies
+        // between the two.
+        let heading = m.d(rotate([1.0, 0.0], w.frame.angle + w.steer));
+        let hg = sc.group("heading", &w.name);
+        sc.line(hg, c, v::add(c, v::mul(heading, speed * px_per_mps)), GREY, 1.0, 4.0);
         if speed > 0.0 {
             sc.arrow(
                 "velocity",

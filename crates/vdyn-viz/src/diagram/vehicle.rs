@@ -78,7 +78,7 @@ fn side(sc: &mut Scene, s: &Side, origin: P, px_per_n: f64, k: f64) -> f64 {
     if s.grade != 0.0 {
         let (from, to) = if s.grade > 0.0 { (g0, g1) } else { (g1, g0) };
         let hz = sc.group("", "");
-        let reach = 0.6 * v::len(v::sub(to, from));
+        let reach = (0.3 * v::len(v::sub(to, from))).min(190.0);
         let dir = if s.grade > 0.0 { 1.0 } else { -1.0 };
         sc.line(hz, from, v::add(from, [dir * reach, 0.0]), GREY, 1.0, 5.0);
         let a0 = if s.grade > 0.0 { -s.grade } else { std::f64::consts::PI };
