@@ -735,3 +735,21 @@ fn limits_diagram_at_a_tipping_limit_lifts_the_rear_axle() {
     assert!(!ps.iter().any(|p| p.class == "force" && (p.symbol == "W_r" || p.symbol == "F_xr")), "{ps:?}");
     assert!(part(&ps, "marker", "lift-off-rear").label().contains("rear lifts off"));
 }
+
+#[test]
+fn a_body_at_rest_and_a_turn_centre_far_away_are_noted_not_drawn() {
+    let svg =
+        draw("rest.svg", &["kinematics", "--vehicle", "bmw-320i", "--velocity", "0,0", "--yaw-rate", "0"]);
+    let ps = parts(&svg);
+    assert!(!ps.iter().any(|p| p.class == "velocity" && p.line.is_some()), "no velocity arrows at rest");
+    assert!(svg.contains("the instant centre is at infinity"));
+    // R = 2 km: the rays point to the turn centre, which is left off the figure with a note.
+    let svg = draw("far.svg", &["steering", "--wheelbase", "2.7m", "--track", "1.5m", "--radius", "2000m"]);
+    let ps = parts(&svg);
+    assert!(!ps.iter().any(|p| p.class == "marker" && p.symbol == "turn-centre"));
+    assert!(svg.contains("R = 2000 m from the centreline, is beyond the figure"));
+    // The rear wheels' rays run straight across the body towards the centre (+y: down the page).
+    let ray = part(&ps, "ray", "rear_right").line.unwrap();
+    close(ray[0], ray[2], 1e-9, "rear ray along the axle line");
+    assert!(ray[1] > ray[3], "the ray runs from the centre's side to the wheel");
+}

@@ -177,7 +177,8 @@ pub fn kinematics_diagram(case: &KinematicsCase, rep: &KinematicsReport) -> Figu
         .map(|w| w.vel[0].hypot(w.vel[1]))
         .chain(std::iter::once(rep.cg_velocity_body_mps[0].hypot(rep.cg_velocity_body_mps[1])));
     let vmax = speeds.fold(0.0, f64::max);
-    let px_per_mps = (0.55 * wb * k).max(60.0) / vmax.max(f64::MIN_POSITIVE);
+    // At rest nothing is drawn to the velocity scale.
+    let px_per_mps = if vmax > 0.0 { (0.55 * wb * k).max(60.0) / vmax } else { 1.0 };
 
     // Axle lines first (under the wheels), to the instant centre when it is drawn.
     for w in &wheels {
@@ -215,15 +216,17 @@ pub fn kinematics_diagram(case: &KinematicsCase, rep: &KinematicsReport) -> Figu
     sc.marker("CG", [0.0, 0.0], 6.0, INK, "", [0.0, 0.0]);
     let cgv = rep.cg_velocity_body_mps;
     let beta = rep.sideslip_deg.map_or(String::new(), |bd| format!(", β = {}°", num(bd)));
-    sc.arrow(
-        "velocity",
-        "CG",
-        [0.0, 0.0],
-        v::mul(m.d(cgv), px_per_mps),
-        GREEN,
-        &format!("v_G = {} m/s{beta}", num(cgv[0].hypot(cgv[1]))),
-        false,
-    );
+    if cgv[0].hypot(cgv[1]) > 0.0 {
+        sc.arrow(
+            "velocity",
+            "CG",
+            [0.0, 0.0],
+            v::mul(m.d(cgv), px_per_mps),
+            GREEN,
+            &format!("v_G = {} m/s{beta}", num(cgv[0].hypot(cgv[1]))),
+            false,
+        );
+    }
     for w in &wheels {
         let c = m.p(w.frame.point(w.pos));
         let speed = w.vel[0].hypot(w.vel[1]);
@@ -295,8 +298,16 @@ pub fn kinematics_diagram(case: &KinematicsCase, rep: &KinematicsReport) -> Figu
         .chain(ic_drawn.map(|c| m.p(c)[1]))
         .fold(hw * k, f64::max);
     let left = xs.iter().fold(f64::INFINITY, |a, x| a.min(*x)) * k;
-    let bar_v = nice(0.4 * vmax.max(1e-9));
-    sc.scale_bar("velocity", [left, low + 70.0], bar_v * px_per_mps, &format!("{} m/s", num(bar_v)), GREEN);
+    if vmax > 0.0 {
+        let bar_v = nice(0.4 * vmax);
+        sc.scale_bar(
+            "velocity",
+            [left, low + 70.0],
+            bar_v * px_per_mps,
+            &format!("{} m/s", num(bar_v)),
+            GREEN,
+        );
+    }
     let bar_l = nice(110.0 / k);
     sc.scale_bar("length", [left, low + 98.0], bar_l * k, &format!("{} m", num(bar_l)), GREY);
     axis_cross(&mut sc, &m, [left + 200.0, low + 60.0]);
@@ -341,10 +352,23 @@ pub fn steering_diagram(
     let mut sc = Scene::new("Steady-turn steering geometry (Ackermann)");
     let (l, t) = (turn.wheelbase, turn.track);
     let c = turn.turn_centre;
-    let mut span = (1.5 * l).max(c[0].hypot(c[1]) + 0.6 * l);
+    // A turn centre far from the vehicle is not drawn: the vehicle would shrink to a dot.
+    let far = c[0].hypot(c[1]) > 15.0 * l;
+    let mut span = if far { 6.0 * l } else { (1.5 * l).max(c[0].hypot(c[1]) + 0.6 * l) };
     if let Some(tr) = trailer {
-        span = span.max(c[0].hypot(c[1]) + tr.length + tr.hitch_behind_rear_axle.abs());
+        span =
+            span.max(if far { 0.0 } else { c[0].hypot(c[1]) } + tr.length + tr.hitch_behind_rear_axle.abs());
     }
+    // The end of a ray from a wheel towards the turn centre: the centre itself, or 4 L towards it.
+    let toward_c = |p: [f64; 2]| {
+        if far {
+            let (dx, dy) = (c[0] - p[0], c[1] - p[1]);
+            let n = dx.hypot(dy);
+            [p[0] + 4.0 * l * dx / n, p[1] + 4.0 * l * dy / n]
+        } else {
+            c
+        }
+    };
     let k = (820.0 / span).clamp(3.0, 140.0);
     let m = Map::new(k, convention);
     let body = Frame { origin: [0.0, 0.0], angle: 0.0 };
@@ -360,7 +384,7 @@ pub fn steering_diagram(
     }
     // Paths about the turn centre: the tractor's rear axle centre and the trailer axle.
     let toward = (-c[1]).atan2(-c[0]);
-    if let (Some(tr), Some(f)) = (trailer, tf) {
+    if let (Some(tr), Some(f), false) = (trailer, tf, far) {
         let axle = f.point([-tr.length, 0.0]);
         let mut trail = (axle[1] - c[1]).atan2(axle[0] - c[0]);
         // The same turn as `toward`, within half a turn of it.
@@ -383,11 +407,12 @@ pub fn steering_diagram(
     for w in wheels {
         let p = turn.wheel_position(w, convention);
         let g = sc.group("ray", w.name());
-        sc.line(g, m.p(c), m.p(p), GREY, 1.0, 6.0);
+        sc.line(g, m.p(toward_c(p)), m.p(p), GREY, 1.0, 6.0);
     }
     if let (Some(tr), Some(f)) = (trailer, tf) {
         let g = sc.group("ray", "trailer");
-        sc.line(g, m.p(c), m.p(f.point([-tr.length, 0.0])), GREY, 1.0, 6.0);
+        let axle = f.point([-tr.length, 0.0]);
+        sc.line(g, m.p(toward_c(axle)), m.p(axle), GREY, 1.0, 6.0);
         for side in [1.0, -1.0] {
             wheel(&mut sc, &m, &f, [-tr.length, side * 0.5 * tr.track], 0.0);
         }
@@ -397,13 +422,21 @@ pub fn steering_diagram(
         wheel(&mut sc, &m, &body, turn.wheel_position(w, convention), turn.steer.of(w));
     }
     // Turn radius R: from the turn centre to the centreline, along the line x = x_c.
+    if far {
+        sc.notes.push(format!(
+            "The turn centre, R = {} m from the centreline, is beyond the figure: the rays point to it.",
+            num(turn.radius.abs())
+        ));
+    }
     let foot = [c[0], 0.0];
     let gr = sc.group("", "");
     sc.line(gr, m.p(foot), m.p([c[0] - 0.3, 0.0]), GREY, 0.8, 0.0);
     let side = if c[0] < 0.5 * l { -1.0 } else { 1.0 };
     let dim_off = side * (0.35 * l * k).max(30.0) * if (m.sigma * c[1]) > 0.0 { 1.0 } else { -1.0 };
-    sc.dimension("R", m.p(foot), m.p(c), dim_off, &format!("R = {} m", num(turn.radius.abs())));
-    sc.marker("turn-centre", m.p(c), 6.0, RED, "turn centre", m.d([0.0, c[1].signum()]));
+    if !far {
+        sc.dimension("R", m.p(foot), m.p(c), dim_off, &format!("R = {} m", num(turn.radius.abs())));
+        sc.marker("turn-centre", m.p(c), 6.0, RED, "turn centre", m.d([0.0, c[1].signum()]));
+    }
     // Front angles, measured from the body's x axis at each front wheel.
     let inner_is_left = (turn.wheel_position(Wheel::FrontLeft, convention)[1] - c[1]).abs()
         < (turn.wheel_position(Wheel::FrontRight, convention)[1] - c[1]).abs();
@@ -431,7 +464,14 @@ pub fn steering_diagram(
             &format!("{sym} = {}°", num(d.to_degrees().abs())),
         );
     }
-    if let Some(tr) = trailer {
+    if let (Some(tr), true) = (trailer, far) {
+        sc.notes.push(format!(
+            "Off-tracking of the trailer axle inside the tractor's rear axle centre: {} m (hitch angle γ = {}°).",
+            num(tr.steady.off_tracking_rear),
+            num(tr.steady.hitch_angle.to_degrees())
+        ));
+    }
+    if let (Some(tr), false) = (trailer, far) {
         // Off-tracking along the trailer's axle line, which passes through the turn centre: from
         // the trailer axle centre out to the path of the tractor's rear axle centre.
         let axle = tf.map_or([0.0, 0.0], |f| f.point([-tr.length, 0.0]));
@@ -458,9 +498,10 @@ pub fn steering_diagram(
             num(tr.steady.hitch_angle.to_degrees())
         ));
     }
-    let low = [c[1] * m.sigma * k, hw * k, -hw * k].into_iter().fold(f64::NEG_INFINITY, f64::max);
+    let reach = if far { [0.0, 4.0 * l * c[1].signum()] } else { c };
+    let low = [reach[1] * m.sigma * k, hw * k, -hw * k].into_iter().fold(f64::NEG_INFINITY, f64::max);
     let left =
-        [c[0] * k, -0.22 * l * k, trailer.map_or(0.0, |tr| -(tr.length + tr.hitch_behind_rear_axle) * k)]
+        [reach[0] * k, -0.22 * l * k, trailer.map_or(0.0, |tr| -(tr.length + tr.hitch_behind_rear_axle) * k)]
             .into_iter()
             .fold(f64::INFINITY, f64::min);
     let bar = nice(110.0 / k);
