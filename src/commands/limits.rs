@@ -75,6 +75,8 @@ pub struct LimitsArgs {
     /// Print the equations with the numbers substituted, step by step.
     #[arg(long)]
     explain: bool,
+    #[command(flatten)]
+    diagram: super::diagram::DiagramArg,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -142,7 +144,9 @@ pub fn run(a: &LimitsArgs) -> Result<()> {
         hitch_behind_rear: len("--hitch-behind-rear", &a.hitch_behind_rear, hitch_z != 0.0)?,
         rolling_resistance,
     };
-    let r = limits(&LimitCase { grade, loads: extra, ..LimitCase::level(mass, g, b, c, h, mu) })?;
+    let case = LimitCase { grade, loads: extra, ..LimitCase::level(mass, g, b, c, h, mu) };
+    let r = limits(&case)?;
+    a.diagram.write(|| vdyn_viz::diagram::limits_diagram(&case, &r))?;
     let d = &r.at_limits;
     let plain = r.external_loads.is_none();
     let cases: Vec<(&str, &str, Option<&Limit>, ContactLaw, ContactLaw)> = {
