@@ -126,11 +126,31 @@ pub fn print(text: &str) -> Result<()> {
     out.write_all(text.as_bytes()).and_then(|()| out.flush()).context("writing to standard output")
 }
 
-/// Writes a value as pretty JSON to stdout.
-pub fn print_json<T: Serialize>(value: &T) -> Result<()> {
-    let mut text = serde_json::to_string_pretty(value)?;
+/// A value as pretty JSON with a final newline; a negative zero is written `0.0`, as a reader
+/// expects of a quantity that is zero.
+pub fn json_text<T: Serialize>(value: &T) -> Result<String> {
+    let mut v = serde_json::to_value(value)?;
+    unsign_zeros(&mut v);
+    let mut text = serde_json::to_string_pretty(&v)?;
     text.push('\n');
-    print(&text)
+    Ok(text)
+}
+
+/// Replaces every `-0.0` in a JSON value by `0.0`.
+fn unsign_zeros(v: &mut serde_json::Value) {
+    match v {
+        serde_json::Value::Number(n) if n.as_f64() == Some(0.0) && n.is_f64() => {
+            *v = serde_json::json!(0.0);
+        }
+        serde_json::Value::Array(items) => items.iter_mut().for_each(unsign_zeros),
+        serde_json::Value::Object(map) => map.values_mut().for_each(unsign_zeros),
+        _ => {}
+    }
+}
+
+/// Writes a value as pretty JSON to stdout (see [`json_text`]).
+pub fn print_json<T: Serialize>(value: &T) -> Result<()> {
+    print(&json_text(value)?)
 }
 
 /// A result as a JSON value with its `warnings` list (an array of strings, empty when there are
@@ -164,6 +184,16 @@ mod tests {
         assert_eq!(fmt_num(-12.0), "-12");
         assert_eq!(fmt_num(1.0e-9), "1.00000e-9");
         assert_eq!(fmt_num(0.0), "0");
+    }
+
+    #[test]
+    fn no_negative_zero_in_json() {
+        let text =
+            json_text(&serde_json::json!({ "a": -0.0, "b": [0.0, -0.0, -1.5], "c": { "d": -0.0 } })).unwrap();
+        assert!(!text.contains("-0"), "{text}");
+        assert!(text.contains("-1.5"), "{text}");
+        let back: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(back["b"][1].as_f64(), Some(0.0));
     }
 
     #[test]

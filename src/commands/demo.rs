@@ -64,9 +64,8 @@ pub fn run(a: &DemoArgs, edge: &Edge) -> Result<()> {
             "m",
         );
     }
-    for wmsg in &s.warnings {
-        t.note(format!("WARNING: {wmsg}"));
-    }
+    let warnings: Vec<String> = s.warnings.iter().map(ToString::to_string).collect();
+    t.warnings(&warnings);
     t.heading("Static axle loads on level ground")
         .num("mass", m, "kg")
         .num("weight W = m g", w, "N")
@@ -81,7 +80,7 @@ pub fn run(a: &DemoArgs, edge: &Edge) -> Result<()> {
     crate::outfile::write_path("--out-dir", &csv, rec.to_csv())?;
     let course = a.out_dir.join("lane-change-course.json");
     if let Some(c) = &rec.course {
-        crate::outfile::write_path("--out-dir", &course, serde_json::to_string_pretty(c)? + "\n")?;
+        crate::outfile::write_path("--out-dir", &course, crate::output::json_text(c)?)?;
     }
     // The animation and the plot, beside the CSV.
     let run = crate::commands::animate::run_of(&rec, &csv.display().to_string())?;

@@ -183,7 +183,7 @@ fn run_csv(car: &Car, run: &AccelerationRun, interval: f64) -> String {
         let _ = writeln!(
             s,
             "{},{},0,0,{},0,{},0,0,{},{},{},{}",
-            p.t_s,
+            vdyn::sim::run_file::format_time(p.t_s, run.step_s),
             p.distance_m,
             p.speed_mps,
             p.accel_mps2,

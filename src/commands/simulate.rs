@@ -286,7 +286,7 @@ pub fn run(a: &SimulateArgs, edge: &Edge) -> Result<()> {
     }
     if let Some(s) = &a.summary {
         crate::finite::ensure_finite(&rec.summary)?;
-        let text = serde_json::to_string_pretty(&rec.summary)? + "\n";
+        let text = crate::output::json_text(&rec.summary)?;
         outfile::write_path("--summary", s, text)?;
         stdout_used |= s.as_os_str() == "-";
     }
@@ -306,7 +306,7 @@ pub fn run(a: &SimulateArgs, edge: &Edge) -> Result<()> {
         let Some(course) = &rec.course else {
             bail!("--course-out: this run has no course (give a [course] in the scenario)")
         };
-        let text = serde_json::to_string_pretty(course)? + "\n";
+        let text = crate::output::json_text(course)?;
         outfile::write_path("--course-out", c, text)?;
     }
     let animation = match &a.animate {
@@ -328,11 +328,20 @@ pub fn run(a: &SimulateArgs, edge: &Edge) -> Result<()> {
         }
         None => None,
     };
+    if a.output.is_none() {
+        eprintln!("{NOT_WRITTEN}");
+    }
     if a.json {
         crate::finite::ensure_finite(&rec.summary)?;
         return crate::output::print_json(&rec.summary);
     }
-    if !stdout_used {
+    if stdout_used {
+        // The table is not printed when the run or the summary go to standard output: its
+        // warnings go to standard error.
+        for w in &rec.summary.warnings {
+            eprintln!("warning: {w}");
+        }
+    } else {
         print(&summary_table(&rec, &vehicle.name, a).render())?;
         if let Some(r) = &animation {
             print(&crate::commands::animate::report_table(r))?;
@@ -354,7 +363,7 @@ pub fn summary_table(rec: &Recorded, vehicle: &str, a: &SimulateArgs) -> Table {
         .num("integrator steps", s.steps as f64, "")
         .num("peak lateral acceleration", s.peak_lat_accel_mps2, "m/s^2")
         .num("peak lateral acceleration", s.peak_lat_accel_g, "g")
-        .num("peak yaw rate", s.peak_yaw_rate_radps, "rad/s")
+        .num("peak yaw rate", s.peak_yaw_rate_radps.to_degrees(), "deg/s")
         .num("final speed", s.final_speed_mps, "m/s")
         .num("distance travelled", s.distance_m, "m");
     if let Some(g) = s.yaw_rate_gain_per_s {
@@ -369,13 +378,14 @@ pub fn summary_table(rec: &Recorded, vehicle: &str, a: &SimulateArgs) -> Table {
     if let (Some(m), Some(r)) = (s.max_path_error_m, s.rms_path_error_m) {
         t.num("max path error", m, "m").num("RMS path error", r, "m");
     }
-    for w in &s.warnings {
-        t.note(format!("WARNING: {w}"));
-    }
+    let warnings: Vec<String> = s.warnings.iter().map(ToString::to_string).collect();
+    t.warnings(&warnings);
     if let Some(o) = &a.output {
         t.note(format!("run written to {}", o.display()));
-    } else {
-        t.note("no run file written (give -o FILE to keep the rows)");
     }
     t
 }
+
+/// The line on standard error for a run without `-o`: its rows were not kept.
+pub const NOT_WRITTEN: &str =
+    "vdyn simulate: no run file written (give -o FILE to write the run, or -o - for standard output)";

@@ -187,11 +187,11 @@ pub fn run(a: &UndersteerArgs, edge: &Edge) -> Result<()> {
         t.text(
             format!("v = {:.3} m/s", p.speed_mps),
             format!(
-                "δ = {:.4} deg, a_y = {:.4} m/s^2, r = {:.5} rad/s (v/R = {:.5}){}",
+                "δ = {:.4} deg, a_y = {:.4} m/s^2, r = {:.3} deg/s (v/R = {:.3} deg/s){}",
                 p.steer_rad.to_degrees(),
                 p.lat_accel_mps2,
-                p.yaw_rate_radps,
-                p.speed_mps / radius,
+                p.yaw_rate_radps.to_degrees(),
+                (p.speed_mps / radius).to_degrees(),
                 if p.held { "" } else { "  not held: left out of the fit" }
             ),
         );
@@ -220,8 +220,6 @@ pub fn run(a: &UndersteerArgs, edge: &Edge) -> Result<()> {
             t.note("neutral steer (K ≈ 0): no characteristic or critical speed");
         }
     }
-    for w in &report.warnings {
-        t.note(format!("WARNING: {w}"));
-    }
+    t.warnings(&report.warnings);
     print(&t.render())
 }

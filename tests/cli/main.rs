@@ -14,6 +14,7 @@ mod kinematics;
 mod models;
 mod no_panic;
 mod performance;
+mod presentation;
 mod robust;
 mod runfile;
 mod simulate;

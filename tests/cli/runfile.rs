@@ -77,7 +77,9 @@ fn simulate_writes_a_run_file_the_library_reads_back_bit_for_bit() {
     assert_eq!(file.columns, rec.columns);
     assert_eq!(file.rows.len(), rec.rows.len());
     for (a, b) in file.rows.iter().zip(&rec.rows) {
-        assert!(a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits()), "{a:?} vs {b:?}");
+        // t carries the digits of the step (within 1e-9 of a step), every other value its bits.
+        assert!((a[0] - b[0]).abs() <= 1e-9 * 0.005, "t {} vs {}", a[0], b[0]);
+        assert!(a[1..].iter().zip(&b[1..]).all(|(x, y)| x.to_bits() == y.to_bits()), "{a:?} vs {b:?}");
     }
     let units: Vec<Option<String>> = rec.units.iter().map(|u| Some(u.to_string())).collect();
     assert_eq!(file.units, units);

@@ -42,7 +42,8 @@ def test_a_scenario_file_runs_as_the_cli_runs_it_bit_for_bit(scenario, run_cli, 
     assert run.columns == columns
     assert list(run.units) == columns and list(run.units.values()) == meta["units"]
     assert len(run) == rows.shape[0]
-    assert np.array_equal(run.t, rows[:, 0])
+    # t is written with the digits of the step (0.3, not 0.30000000000000004): within 1e-9 of a step.
+    assert np.allclose(run.t, rows[:, 0], rtol=0, atol=1e-9 * meta["step_s"])
     model = next(m for m in vdyn.models() if m["name"] == meta["model"])
     names = [s["name"] for s in model["states"]]
     assert columns[1 : 1 + len(names)] == names

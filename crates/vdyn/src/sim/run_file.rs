@@ -39,7 +39,11 @@
 //!
 //! Numbers are written in the shortest decimal form that reads back to the same `f64` (plain
 //! notation between 10⁻⁵ and 10¹⁶, `1.5e-7` style outside), so [`read`] gives back every value
-//! bit for bit. Non-finite values are written `NaN`, `inf`, `-inf`. Serialization is deterministic:
+//! bit for bit, with two exceptions that a reader of the text expects: a negative zero is written
+//! `0`, and the time column `t` (the first column, in `s`) is written with the decimals the step
+//! `step_s` implies (`0.3`, not the `0.30000000000000004` that three additions of 0.1 give) when
+//! that rounding moves the time by less than 10⁻⁹ of a step; a time off the grid (a stop between
+//! two samples) keeps its shortest round-trip form. Non-finite values are written `NaN`, `inf`, `-inf`. Serialization is deterministic:
 //! the same run and metadata always give the same bytes.
 //!
 //! # Reading
@@ -372,16 +376,60 @@ pub enum RunFileError {
     },
 }
 
-/// Appends `v` in the shortest form that reads back to the same bits (see the module docs).
+/// Appends `v` in the shortest form that reads back to the same bits (see the module docs); a
+/// negative zero is written `0`.
 fn push_number(out: &mut String, v: f64) {
     // Rust's `{}` and `{:e}` both print the shortest round-trip digits; plain notation for tiny or
     // huge magnitudes would be hundreds of characters long.
     let a = v.abs();
-    let _ = if a == 0.0 || !a.is_finite() || (1e-5..1e16).contains(&a) {
+    let _ = if a == 0.0 {
+        write!(out, "0")
+    } else if !a.is_finite() || (1e-5..1e16).contains(&a) {
         write!(out, "{v}")
     } else {
         write!(out, "{v:e}")
     };
+}
+
+/// The fewest decimals `d` ≤ 9 for which `step`·10^d is a whole number (within 10⁻⁶):
+/// the resolution of a time grid with this step. `None` for a step that needs more.
+pub fn step_decimals(step: f64) -> Option<usize> {
+    if !(step.is_finite() && step > 0.0) {
+        return None;
+    }
+    (0..=9).find(|&d| {
+        let scaled = step * 10f64.powi(d as i32);
+        (scaled - scaled.round()).abs() <= 1e-6
+    })
+}
+
+/// A time `t` [s] of a grid with `step` [s] as text, as the run file writes its `t` column: with
+/// the decimals the step implies ([`step_decimals`]) when that moves it by less than 10⁻⁹ of a
+/// step (`0.3`, not `0.30000000000000004`), else the shortest decimal that reads back to its bits.
+pub fn format_time(t: f64, step: f64) -> String {
+    let mut out = String::new();
+    push_time(&mut out, t, step, step_decimals(step));
+    out
+}
+
+/// Appends a time `t` of a grid with `step` and `decimals` ([`step_decimals`]): rounded to those
+/// decimals when that moves it by less than 10⁻⁹ of a step, else as [`push_number`].
+fn push_time(out: &mut String, t: f64, step: f64, decimals: Option<usize>) {
+    if let Some(d) = decimals.filter(|_| t.is_finite()) {
+        let text = format!("{t:.d$}");
+        let text = if text.contains('.') { text.trim_end_matches('0').trim_end_matches('.') } else { &text };
+        if let Ok(r) = text.parse::<f64>()
+            && (r - t).abs() <= 1e-9 * step
+        {
+            if r == 0.0 {
+                out.push('0');
+            } else {
+                out.push_str(text);
+            }
+            return;
+        }
+    }
+    push_number(out, t);
 }
 
 fn check_column_name(name: &str) -> Result<(), RunFileError> {
@@ -421,6 +469,9 @@ pub fn write<R: AsRef<[f64]>>(
     let _ = writeln!(out, "# {META_PREFIX} {json}");
     out.push_str(&columns.join(","));
     out.push('\n');
+    let time_first =
+        columns.first().is_some_and(|c| c == "t") && meta.units.first().is_some_and(|u| u == "s");
+    let decimals = step_decimals(meta.step_s);
     for (i, row) in rows.iter().enumerate() {
         let row = row.as_ref();
         if row.len() != n {
@@ -434,7 +485,11 @@ pub fn write<R: AsRef<[f64]>>(
             if j > 0 {
                 out.push(',');
             }
-            push_number(&mut out, v);
+            if j == 0 && time_first {
+                push_time(&mut out, v, meta.step_s, decimals);
+            } else {
+                push_number(&mut out, v);
+            }
         }
         out.push('\n');
     }
@@ -672,7 +727,14 @@ mod tests {
         let file = read(&text, "run.csv").unwrap();
         assert_eq!(file.version, Some(1));
         assert_eq!(file.columns, rec.columns);
-        assert!(same_bits(&file.rows, &rec.rows), "every value comes back to the same bits");
+        let untimed = |rows: &[Vec<f64>]| rows.iter().map(|r| r[1..].to_vec()).collect::<Vec<_>>();
+        assert!(
+            same_bits(&untimed(&file.rows), &untimed(&rec.rows)),
+            "every value comes back to the same bits"
+        );
+        for (a, b) in file.rows.iter().zip(&rec.rows) {
+            assert!((a[0] - b[0]).abs() <= 1e-9 * meta.step_s, "t {} vs {}", a[0], b[0]);
+        }
         let units: Vec<Option<String>> = rec.units.iter().map(|u| Some(u.to_string())).collect();
         assert_eq!(file.units, units);
         let back = file.metadata.unwrap();
@@ -744,7 +806,10 @@ mod tests {
         let text = write(&meta, &columns, &rows).unwrap();
         assert!(text.lines().all(|l| l.len() < 40 || l.starts_with('#')), "{text}");
         assert!(text.contains("\n2,1e-300\n") && text.contains("\n11,inf\n"), "{text}");
-        assert!(same_bits(&read(&text, "x.csv").unwrap().rows, &rows));
+        assert!(text.contains("\n1,0\n"), "a negative zero is written 0: {text}");
+        let unsigned_zero: Vec<Vec<f64>> =
+            rows.iter().map(|r| r.iter().map(|v| if *v == 0.0 { 0.0 } else { *v }).collect()).collect();
+        assert!(same_bits(&read(&text, "x.csv").unwrap().rows, &unsigned_zero));
         let nan = write(&meta, &columns, &[[0.0, f64::NAN]]).unwrap();
         assert!(read(&nan, "x.csv").unwrap().rows[0][1].is_nan());
     }
@@ -864,6 +929,60 @@ mod tests {
 }
 
 #[cfg(test)]
+mod time_column {
+    use super::*;
+
+    fn written(step: f64, rows: &[[f64; 2]]) -> Vec<String> {
+        let v = Vehicle::preset("bmw-320i").unwrap();
+        let meta = RunMetadata::new("st", &v, "rk4", step, "fast", &["s", "m"]);
+        let text = write(&meta, &["t".to_string(), "x".to_string()], rows).unwrap();
+        text.lines().skip(3).map(str::to_string).collect()
+    }
+
+    #[test]
+    fn the_decimals_of_a_step_are_its_resolution() {
+        assert_eq!(step_decimals(0.1), Some(1));
+        assert_eq!(step_decimals(0.001), Some(3));
+        assert_eq!(step_decimals(0.0025), Some(4));
+        assert_eq!(step_decimals(2.0), Some(0));
+        assert_eq!(step_decimals(1.0 / 3.0), None);
+        assert_eq!(step_decimals(0.0), None);
+    }
+
+    #[test]
+    fn times_on_the_grid_are_written_with_the_digits_of_the_step() {
+        // Repeated addition of 0.1 drifts off the decimals (0.30000000000000004, 0.6000000000000001…);
+        // the oracle is the grid i/10 itself.
+        let mut t = 0.0;
+        let mut rows = Vec::new();
+        for _ in 0..=20 {
+            rows.push([t, 1.0]);
+            t += 0.1;
+        }
+        assert!(rows.iter().any(|r| format!("{}", r[0]).len() > 6), "the sum drifts: the test can fail");
+        let lines = written(0.1, &rows);
+        for (i, line) in lines.iter().enumerate() {
+            let expected = format!("{}", i as f64 / 10.0);
+            assert_eq!(line, &format!("{expected},1"), "row {i}");
+        }
+    }
+
+    #[test]
+    fn format_time_is_the_time_column() {
+        assert_eq!(format_time(0.1 + 0.2, 0.1), "0.3");
+        assert_eq!(format_time(0.010000000000000002, 0.01), "0.01");
+        assert_eq!(format_time(1.0 / 3.0, 0.001), format!("{}", 1.0 / 3.0));
+        assert_eq!(format_time(-0.0, 0.01), "0");
+    }
+
+    #[test]
+    fn a_time_off_the_grid_and_other_columns_keep_their_bits_and_negative_zero_is_zero() {
+        let lines = written(0.1, &[[0.0, -0.0], [0.25, 0.1 + 0.2], [-0.0, -1.5]]);
+        assert_eq!(lines, ["0,0", "0.25,0.30000000000000004", "0,-1.5"]);
+    }
+}
+
+#[cfg(test)]
 mod properties {
     use super::*;
     use proptest::prelude::*;
@@ -882,6 +1001,8 @@ mod properties {
             let back = read(&text, "p.csv").map_err(|e| TestCaseError::fail(e.to_string()))?;
             prop_assert_eq!(back.rows.len(), values.len());
             for (row, x) in back.rows.iter().zip(&values) {
+                // A negative zero is written `0`.
+                let x = if *x == 0.0 { 0.0 } else { *x };
                 prop_assert_eq!(row.get(1).map(|y| y.to_bits()), Some(x.to_bits()));
             }
         }
