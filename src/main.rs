@@ -113,7 +113,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Sweep(a) => commands::sweep::run(&a, &a.gravity.edge()),
         Command::Understeer(a) => commands::understeer::run(&a, &a.gravity.edge()),
         Command::Derivative(a) => commands::derivative::run(&a, &a.gravity.edge()),
-        Command::Tire(a) => commands::tire::run(&a, &a.gravity.edge()),
+        Command::Tire(a) => commands::tire::run(&a),
     }
 }
 

@@ -76,9 +76,6 @@ pub struct TireArgs {
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
-    /// The gravity constant (static wheel loads of `tire check`, the unit `g` in inputs).
-    #[command(flatten)]
-    pub gravity: crate::args::GravityArg,
     /// Write every evaluated point as CSV (SI units; `-` for standard output).
     #[arg(long, value_name = "FILE|-")]
     csv: Option<String>,
@@ -103,6 +100,9 @@ enum TireAction {
         /// Print JSON instead of a table.
         #[arg(long)]
         json: bool,
+        /// The gravity constant of the static wheel loads m g l/(2L).
+        #[command(flatten)]
+        gravity: crate::args::GravityArg,
     },
 }
 
@@ -440,10 +440,12 @@ impl Setup {
 }
 
 /// Runs `vdyn tire`.
-pub fn run(a: &TireArgs, edge: &Edge) -> Result<()> {
-    if let Some(TireAction::Check { file, vehicle, json }) = &a.action {
-        return check(file, vehicle, *json, edge);
+pub fn run(a: &TireArgs) -> Result<()> {
+    if let Some(TireAction::Check { file, vehicle, json, gravity }) = &a.action {
+        return check(file, vehicle, *json, &gravity.edge());
     }
+    // A tire alone has no gravity: loads are forces (`kgf` is the standard kilogram-force).
+    let edge = &Edge { ctx: vdyn::UnitContext::default() };
     let built = a.model.build(edge)?;
     let mut warnings = built.warnings.clone();
     let side = match a.side {

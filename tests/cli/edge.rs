@@ -59,14 +59,29 @@ fn gravity_is_an_option_of_the_subcommands_that_use_it_and_only_those() {
         "derivative",
         "demo",
         "animate",
+        "performance",
+        "braking",
     ] {
         let help = table(&[sub, "--help"]);
         assert!(help.contains("--gravity"), "{sub} --help lacks --gravity");
     }
-    for sub in ["transform", "relative-motion", "vehicles", "kinematics", "steering", "models", "plot"] {
+    for sub in
+        ["transform", "relative-motion", "vehicles", "kinematics", "steering", "models", "plot", "tire"]
+    {
         let help = table(&[sub, "--help"]);
         assert!(!help.contains("--gravity"), "{sub} offers --gravity, which it does not use");
     }
+    // A tire alone has no gravity; checking it against a vehicle's static wheel loads m g l/(2L) has.
+    assert!(table(&["tire", "check", "--help"]).contains("--gravity"));
+    assert!(!table(&["sweep", "merge", "--help"]).contains("--gravity"));
+    let tir = crate::util::repo().join("data/tires/chrono_335_65R22_5_G275MSA_40psi.tir");
+    let front = |g: &str| {
+        let v = json(&["tire", "check", tir.to_str().unwrap(), "--vehicle", "bmw-320i", "--gravity", g]);
+        v["static_load_front_n"].as_f64().unwrap()
+    };
+    // The static load is proportional to g.
+    let (a, b) = (front("9.81"), front("12"));
+    assert!((b / a - 12.0 / 9.81).abs() < 1e-12, "{a} N at 9.81, {b} N at 12");
     // Given where it is not used, it is a usage error naming it (status 2).
     let out = vdyn()
         .args(["steering", "--gravity", "10", "--wheelbase", "2.5", "--track", "1.5", "--radius", "10"])
