@@ -7,8 +7,9 @@ use anyhow::{Context, Result, anyhow, bail};
 use clap::{Args, Subcommand};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
 use vdyn::sim::Recorded;
 use vdyn::sweep::{
     DEFAULT_RUNS, DEFAULT_SEED, Sampling, Shard, Sweep, SweepError, SweepFile, SweepObserver, SweepOptions,
@@ -158,6 +159,42 @@ struct Observer<'a> {
     stop: &'a AtomicBool,
     keep: Option<&'a Path>,
     progress: &'a indicatif::ProgressBar,
+    /// Runs done so far.
+    done: AtomicU64,
+    /// The time origin of the throttle's clock.
+    started: Instant,
+    throttle: Throttle,
+}
+
+/// At most one redraw per `interval`: thousands of short runs would otherwise redraw the bar
+/// thousands of times a second. The clock is passed in, so that the rule is tested without waiting.
+#[derive(Debug)]
+struct Throttle {
+    interval: Duration,
+    /// The time of the last redraw since the clock's origin; `None` before the first.
+    last: Mutex<Option<Duration>>,
+}
+
+impl Throttle {
+    /// Ten redraws a second at most.
+    const PROGRESS: Duration = Duration::from_millis(100);
+
+    fn new(interval: Duration) -> Throttle {
+        Throttle { interval, last: Mutex::new(None) }
+    }
+
+    /// True when a redraw is due at `now` (the first call, or `interval` after the last redraw),
+    /// which then counts as the last redraw.
+    fn due(&self, now: Duration) -> bool {
+        let Ok(mut last) = self.last.lock() else { return false };
+        match *last {
+            Some(t) if now.saturating_sub(t) < self.interval => false,
+            _ => {
+                *last = Some(now);
+                true
+            }
+        }
+    }
 }
 
 impl SweepObserver for Observer<'_> {
@@ -176,7 +213,10 @@ impl SweepObserver for Observer<'_> {
     }
 
     fn done(&self, _index: usize) {
-        self.progress.inc(1);
+        let n = self.done.fetch_add(1, Ordering::SeqCst) + 1;
+        if self.throttle.due(self.started.elapsed()) {
+            self.progress.set_position(n);
+        }
     }
 }
 
@@ -254,7 +294,14 @@ pub fn run(a: &SweepArgs, edge: &Edge) -> Result<()> {
     }
     let planned = sweep.plan().shard_indices(shard).count();
     let progress = progress_bar(planned as u64);
-    let observer = Observer { stop: &stop, keep: a.keep_runs.as_deref(), progress: &progress };
+    let observer = Observer {
+        stop: &stop,
+        keep: a.keep_runs.as_deref(),
+        progress: &progress,
+        done: AtomicU64::new(0),
+        started: Instant::now(),
+        throttle: Throttle::new(Throttle::PROGRESS),
+    };
     let result = pool.install(|| vdyn::sweep::run(&sweep, &SweepOptions { shard }, &observer));
     progress.finish_and_clear();
 
@@ -314,7 +361,12 @@ fn progress_bar(len: u64) -> indicatif::ProgressBar {
     if !std::io::stderr().is_terminal() || len < 2 {
         return indicatif::ProgressBar::hidden();
     }
-    let bar = indicatif::ProgressBar::new(len);
+    // The observer's throttle sets the position at most ten times a second; the draw target
+    // holds to the same rate.
+    let bar = indicatif::ProgressBar::with_draw_target(
+        Some(len),
+        indicatif::ProgressDrawTarget::stderr_with_hz(10),
+    );
     if let Ok(style) =
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} elapsed, ETA {eta}")
     {
@@ -392,4 +444,27 @@ fn merge(inputs: &[PathBuf], output: &Path, expect: Option<usize>) -> Result<()>
         output.display()
     );
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_progress_bar_is_redrawn_at_most_ten_times_a_second() {
+        let throttle = Throttle::new(Throttle::PROGRESS);
+        // 10 000 runs finishing 1 ms apart over 10 s: a redraw at 0, then one per 100 ms.
+        let draws: Vec<u64> = (0..10_000u64).filter(|&i| throttle.due(Duration::from_millis(i))).collect();
+        assert_eq!(draws.len(), 100, "{draws:?}");
+        assert!(draws.iter().enumerate().all(|(k, &i)| i == 100 * k as u64), "{draws:?}");
+        // Runs slower than the interval each redraw.
+        let slow = Throttle::new(Throttle::PROGRESS);
+        assert!((0..20u64).all(|i| slow.due(Duration::from_millis(250 * i))));
+        // A clock that stands still (or runs back) never redraws twice.
+        let still = Throttle::new(Throttle::PROGRESS);
+        assert!(still.due(Duration::from_secs(5)));
+        assert!(!still.due(Duration::from_secs(5)));
+        assert!(!still.due(Duration::from_secs(4)));
+        assert!(still.due(Duration::from_millis(5100)));
+    }
 }
