@@ -596,3 +596,38 @@ fn an_initial_state_beyond_the_vehicles_limits_is_reported() {
     let fine = run("0,0,0.1,10,0,0,0")["warnings"].to_string();
     assert!(!fine.contains("initial"), "{fine}");
 }
+
+#[test]
+fn scenario_mistakes_name_their_file_line_and_column() {
+    let dir = crate::util::scratch("simulate-positions");
+    let base = "vehicle = \"bmw-320i\"\nmodel = \"st\"\nduration = \"1 s\"\n";
+    // (the file's text, the text the error points at, what the message says)
+    let cases = [
+        (
+            format!("{base}inputs = [0]\n"),
+            "[0]",
+            "`inputs`: model `st`: expects 2 inputs (steer_rate, accel), got 1",
+        ),
+        (base.replace("\"st\"", "\"stt\"") + "inputs = [0, 0]\n", "\"stt\"", "`model`: unknown model `stt`"),
+        (
+            format!("{base}[steering]\nmaneuver = \"stepp\"\n"),
+            "\"stepp\"",
+            "`steering.maneuver`: `stepp` is not one of",
+        ),
+        (format!("{base}inputs = [0, 0]\n[initial]\nv = \"3 kg\"\n"), "\"3 kg\"", "`initial.v`: `3 kg`"),
+        (
+            base.replace("\"bmw-320i\"", "\"bmw-32i\"") + "inputs = [0, 0]\n",
+            "\"bmw-32i\"",
+            "`vehicle`: unknown vehicle preset",
+        ),
+        (format!("{base}inputz = [0, 0]\n"), "inputz", "unknown key `inputz`, did you mean `inputs`?"),
+    ];
+    for (i, (text, at, says)) in cases.iter().enumerate() {
+        let file = dir.join(format!("case-{i}.toml"));
+        std::fs::write(&file, text).unwrap();
+        // The oracle of the position: where the offending text is, found by searching the file.
+        let (n, line) = text.lines().enumerate().find(|(_, l)| l.contains(at)).unwrap();
+        let position = format!("{}:{}:{}:", file.display(), n + 1, line.find(at).unwrap() + 1);
+        fails_with(&["simulate".as_ref(), file.as_os_str()], &[&position, says]);
+    }
+}

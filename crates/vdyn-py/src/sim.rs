@@ -328,8 +328,10 @@ pub fn simulate(
             }
             let text = toml::to_string(&table)
                 .map_err(|e| errors::new(errors::Kind::Scenario, format!("{KEYWORDS}: {e}")))?;
+            // The text is the binding's, not the caller's: its errors name keys, not lines.
             let s = Scenario::from_toml(&text, KEYWORDS, &units)
-                .map_err(|e| errors::new(errors::Kind::Scenario, without_position(&e.to_string())))?;
+                .map_err(|e| errors::new(errors::Kind::Scenario, without_position(&e.to_string())))?
+                .unlocated();
             let dir = match file {
                 Some((path, _)) => path.parent().unwrap_or(Path::new(".")).to_path_buf(),
                 None => PathBuf::from("."),

@@ -131,7 +131,7 @@ def test_a_bad_key_is_a_scenario_error_naming_it(tmp_path):
         vdyn.simulate(vehicle="bmw-320i", model="st", duration="1 s", initial={"v": "60 kg"})
     with pytest.raises(vdyn.VehicleError, match="unknown vehicle preset `bmw-330i`"):
         vdyn.simulate(vehicle="bmw-330i", model="st", duration="1 s")
-    with pytest.raises(vdyn.ModelError, match=r"model `st`: expects 2 inputs \(steer_rate, accel\), got 3"):
+    with pytest.raises(vdyn.ScenarioError, match=r"`inputs`: model `st`: expects 2 inputs \(steer_rate, accel\), got 3"):
         vdyn.simulate(vehicle="bmw-320i", model="st", duration="1 s", inputs=[0, 0, 0])
     with pytest.raises(vdyn.ScenarioError, match="`step`.*10 million steps"):
         vdyn.simulate(vehicle="bmw-320i", model="st", duration="1000 s", integrator={"step": 1e-12})

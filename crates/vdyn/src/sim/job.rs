@@ -153,11 +153,48 @@ pub struct Prepared {
 /// Resolves a parsed scenario against its vehicle. With a course and no initial `y`/`yaw`, the
 /// vehicle starts on the course's reference line, heading along it.
 pub fn prepare(scenario: &Scenario, vehicle: &Vehicle, origin: &str) -> Result<Prepared, JobError> {
-    let kind = ModelKind::from_name(&scenario.model).map_err(|e| ScenarioError::Invalid {
-        origin: origin.to_string(),
-        key: "model".to_string(),
-        message: e.to_string(),
-    })?;
+    let invalid = |key: &str, message: String| {
+        scenario.locate(ScenarioError::Invalid {
+            origin: origin.to_string(),
+            at: None,
+            key: key.to_string(),
+            message,
+        })
+    };
+    let kind = ModelKind::from_name(&scenario.model).map_err(|e| invalid("model", e.to_string()))?;
+    let info = kind.info();
+    let names =
+        |signals: &[crate::models::Signal]| signals.iter().map(|s| s.name).collect::<Vec<_>>().join(", ");
+    if let Some(u) = &scenario.inputs
+        && u.len() != info.inputs.len()
+    {
+        return Err(invalid(
+            "inputs",
+            format!(
+                "model `{}`: expects {} inputs ({}), got {}",
+                info.name,
+                info.inputs.len(),
+                names(info.inputs),
+                u.len()
+            ),
+        )
+        .into());
+    }
+    if let Some(x) = &scenario.initial.state
+        && x.len() != info.states.len()
+    {
+        return Err(invalid(
+            "initial.state",
+            format!(
+                "model `{}`: has {} states ({}), got {}",
+                info.name,
+                info.states.len(),
+                names(info.states),
+                x.len()
+            ),
+        )
+        .into());
+    }
     let mut initial = scenario.initial(origin)?;
     let speed = match &initial {
         Initial::Init(c) => c[3],

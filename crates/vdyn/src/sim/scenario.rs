@@ -88,23 +88,66 @@ pub enum ScenarioError {
         message: String,
     },
     /// The scenario's vehicle could not be loaded (unknown preset, unreadable or invalid file).
-    #[error("{origin}: `vehicle`: {source}")]
+    #[error("{origin}{}: `vehicle`: {source}", position(.at))]
     Vehicle {
         /// File name of the scenario.
         origin: String,
+        /// The line and column (1-based) of the `vehicle` value, when the scenario came from a file.
+        at: Option<(usize, usize)>,
         /// Why the vehicle could not be loaded.
         source: crate::VehicleError,
     },
-    /// A value is out of range or inconsistent.
-    #[error("{origin}: `{key}`: {message}")]
+    /// A value is out of range or inconsistent: `origin:line:column: `key`: message`, the
+    /// position being the key's value (or the nearest table that holds the key).
+    #[error("{origin}{}: `{key}`: {message}", position(.at))]
     Invalid {
         /// File name.
         origin: String,
+        /// The line and column (1-based) of the key's value in the file, when known.
+        at: Option<(usize, usize)>,
         /// The key (dotted path).
         key: String,
         /// What is wrong.
         message: String,
     },
+}
+
+/// `:line:column`, or nothing.
+fn position(at: &Option<(usize, usize)>) -> String {
+    at.map_or(String::new(), |(line, column)| format!(":{line}:{column}"))
+}
+
+/// Where each key of a TOML text is: its dotted path (`steering.amplitude`) and the 1-based line
+/// and column of its value (of the `[table]` header for a table). Keys inside arrays are not
+/// indexed. Text that does not parse has no positions (its syntax error has its own).
+fn key_positions(text: &str) -> std::collections::BTreeMap<String, (usize, usize)> {
+    fn walk(
+        text: &str,
+        prefix: &str,
+        table: &toml::de::DeTable<'_>,
+        out: &mut std::collections::BTreeMap<String, (usize, usize)>,
+    ) {
+        for (key, value) in table {
+            let path = if prefix.is_empty() {
+                key.get_ref().to_string()
+            } else {
+                format!("{prefix}.{}", key.get_ref())
+            };
+            let start = match value.get_ref() {
+                toml::de::DeValue::Table(_) => key.span().start,
+                _ => value.span().start,
+            };
+            out.insert(path.clone(), crate::suggest::line_column(text, start));
+            if let toml::de::DeValue::Table(inner) = value.get_ref() {
+                walk(text, &path, inner, out);
+            }
+        }
+    }
+    let mut out = std::collections::BTreeMap::new();
+    if let Ok(root) = toml::de::DeTable::parse(text) {
+        walk(text, "", root.get_ref(), &mut out);
+    }
+    out
 }
 
 /// A quantity as written: a number (SI) or a string with a unit; its dimension is fixed later.
@@ -324,6 +367,9 @@ pub struct Scenario {
     /// The directory a relative vehicle path is resolved against ([`Scenario::load`]).
     #[serde(skip)]
     base: Option<std::path::PathBuf>,
+    /// Where each key is in the text ([`Scenario::from_toml`]), for the positions of errors.
+    #[serde(skip)]
+    positions: std::collections::BTreeMap<String, (usize, usize)>,
 }
 
 /// The names of CommonRoad's 7-value core state ([`Initial::Init`]), in order; the keys of the
@@ -363,7 +409,40 @@ impl Scenario {
             origin: origin.to_string(),
             message: one_line(&crate::suggest::describe_toml_error(origin, text, &e)),
         })?;
-        Ok(Scenario { units: *units, origin: origin.to_string(), ..scenario })
+        Ok(Scenario { units: *units, origin: origin.to_string(), positions: key_positions(text), ..scenario })
+    }
+
+    /// The scenario without the positions of its keys: for a scenario built from text its user
+    /// never saw (a front end's keyword arguments), whose errors then name the key alone.
+    pub fn unlocated(mut self) -> Self {
+        self.positions.clear();
+        self
+    }
+
+    /// The line and column of `key`'s value in the scenario's text (a dotted path), or of the
+    /// nearest table that holds it; `None` for a key the text does not have.
+    pub fn position(&self, key: &str) -> Option<(usize, usize)> {
+        let mut k = key;
+        loop {
+            if let Some(p) = self.positions.get(k) {
+                return Some(*p);
+            }
+            k = &k[..k.rfind('.')?];
+        }
+    }
+
+    /// `e` with the position of its key in this scenario's text, when it has none yet.
+    pub fn locate(&self, e: ScenarioError) -> ScenarioError {
+        match e {
+            ScenarioError::Invalid { origin, at: None, key, message } => {
+                let at = self.position(&key);
+                ScenarioError::Invalid { origin, at, key, message }
+            }
+            ScenarioError::Vehicle { origin, at: None, source } => {
+                ScenarioError::Vehicle { origin, at: self.position("vehicle"), source }
+            }
+            other => other,
+        }
     }
 
     /// Reads and parses a scenario file. A vehicle path in it is relative to the file's directory
@@ -421,8 +500,11 @@ impl Scenario {
             }
             _ => spec.clone(),
         };
-        Vehicle::load(&resolved, &self.units)
-            .map_err(|source| ScenarioError::Vehicle { origin: self.origin.clone(), source })
+        Vehicle::load(&resolved, &self.units).map_err(|source| ScenarioError::Vehicle {
+            origin: self.origin.clone(),
+            at: self.position("vehicle"),
+            source,
+        })
     }
 
     /// The scenario with `dir` as the folder its vehicle path is relative to, as for a scenario
@@ -433,11 +515,24 @@ impl Scenario {
     }
 
     fn invalid(origin: &str, key: &str, message: impl Into<String>) -> ScenarioError {
-        ScenarioError::Invalid { origin: origin.to_string(), key: key.to_string(), message: message.into() }
+        ScenarioError::Invalid {
+            origin: origin.to_string(),
+            at: None,
+            key: key.to_string(),
+            message: message.into(),
+        }
     }
 
     /// The initial condition.
+    ///
+    /// # Errors
+    ///
+    /// [`ScenarioError::Invalid`] naming the key and its position in the file.
     pub fn initial(&self, origin: &str) -> Result<Initial, ScenarioError> {
+        self.initial_unlocated(origin).map_err(|e| self.locate(e))
+    }
+
+    fn initial_unlocated(&self, origin: &str) -> Result<Initial, ScenarioError> {
         let i = &self.initial;
         if let Some(s) = &i.state {
             return Ok(Initial::State(s.clone()));
@@ -469,7 +564,20 @@ impl Scenario {
     }
 
     /// Builds the run description for `vehicle`; `initial_speed` [m/s] is the driver's default.
+    ///
+    /// # Errors
+    ///
+    /// [`ScenarioError::Invalid`] naming the key and its position in the file.
     pub fn run_spec(
+        &self,
+        vehicle: &Vehicle,
+        initial_speed: f64,
+        origin: &str,
+    ) -> Result<RunSpec, ScenarioError> {
+        self.run_spec_unlocated(vehicle, initial_speed, origin).map_err(|e| self.locate(e))
+    }
+
+    fn run_spec_unlocated(
         &self,
         vehicle: &Vehicle,
         initial_speed: f64,
@@ -858,7 +966,7 @@ start = "0.5 s"
         let e = Scenario::load(&file, &UnitContext::default()).unwrap().load_vehicle().unwrap_err();
         let e = e.to_string();
         assert!(
-            e.starts_with(&format!("{}: `vehicle`: cannot read `cars/nope.toml`", file.display())),
+            e.starts_with(&format!("{}:2:11: `vehicle`: cannot read `cars/nope.toml`", file.display())),
             "{e}"
         );
         let missing = Scenario::load(&dir.join("absent.toml"), &UnitContext::default()).unwrap_err();
@@ -880,6 +988,78 @@ start = "0.5 s"
         let v = Vehicle::preset("bmw-320i").unwrap();
         let e = s.run_spec(&v, 0.0, "bad.toml").unwrap_err().to_string();
         assert!(e.contains("steering.amplitude"), "{e}");
+    }
+
+    /// The 1-based line and column of the first `needle` in `text`, found by searching the text.
+    fn found(text: &str, needle: &str) -> String {
+        let (n, line) = text.lines().enumerate().find(|(_, l)| l.contains(needle)).unwrap();
+        format!(":{}:{}:", n + 1, line.find(needle).unwrap() + 1)
+    }
+
+    #[test]
+    fn bad_values_carry_the_line_and_column_of_their_value() {
+        let v = Vehicle::preset("bmw-320i").unwrap();
+        let cases = [
+            // (replace, by, the value the error points at, the key it names)
+            ("\"90 deg\"", "\"90 kg\"", "\"90 kg\"", "`steering.amplitude`"),
+            ("\"sine-with-dwell\"", "\"sine-with-dwel\"", "\"sine-with-dwel\"", "`steering.maneuver`"),
+            ("\"60 km/h\"", "\"60 km\"", "\"60 km\"", "`initial.v`"),
+            ("\"3 s\"", "\"-3 s\"", "\"-3 s\"", "`duration`"),
+        ];
+        for (from, to, at, key) in cases {
+            let bad = GOOD.replace(from, to);
+            let s = Scenario::from_toml(&bad, "bad.toml", &UnitContext::default()).unwrap();
+            let e =
+                s.initial("bad.toml").and_then(|_| s.run_spec(&v, 0.0, "bad.toml")).unwrap_err().to_string();
+            let want = format!("bad.toml{} {key}", found(&bad, at));
+            assert!(e.starts_with(&want), "{e} (expected it to start with {want})");
+        }
+        // A key the file does not have points at the table that should hold it.
+        let no_ratio = GOOD.replace("ratio = 15.0\n", "");
+        let s = Scenario::from_toml(&no_ratio, "r.toml", &UnitContext::default()).unwrap();
+        // (the preset has no steering_ratio of its own)
+        let e = s.run_spec(&Vehicle::preset("ford-escort").unwrap(), 0.0, "r.toml").unwrap_err().to_string();
+        assert!(e.starts_with(&format!("r.toml{} `steering.ratio`", found(&no_ratio, "steering"))), "{e}");
+        // Without positions (a front end's own text), the key alone.
+        let bad = GOOD.replace("\"90 deg\"", "\"90 kg\"");
+        let s = Scenario::from_toml(&bad, "keywords", &UnitContext::default()).unwrap().unlocated();
+        let e = s.run_spec(&v, 0.0, "keywords").unwrap_err().to_string();
+        assert!(e.starts_with("keywords: `steering.amplitude`"), "{e}");
+    }
+
+    #[test]
+    fn a_model_its_inputs_and_its_state_are_checked_where_they_are_written() {
+        let v = Vehicle::preset("bmw-320i").unwrap();
+        let base = "vehicle = \"bmw-320i\"\nmodel = \"st\"\nduration = \"1 s\"\n";
+        let prepare = |text: &str| {
+            let s = Scenario::from_toml(text, "s.toml", &UnitContext::default()).unwrap();
+            crate::sim::job::prepare(&s, &v, "s.toml").map(|_| ()).unwrap_err().to_string()
+        };
+        let text = format!("{base}inputs = [0]\n");
+        let e = prepare(&text);
+        assert_eq!(
+            e,
+            format!(
+                "s.toml{} `inputs`: model `st`: expects 2 inputs (steer_rate, accel), got 1",
+                found(&text, "[0]")
+            )
+        );
+        let text = base.replace("\"st\"", "\"stt\"") + "inputs = [0, 0]\n";
+        let e = prepare(&text);
+        assert!(
+            e.starts_with(&format!("s.toml{} `model`: unknown model `stt`", found(&text, "\"stt\""))),
+            "{e}"
+        );
+        let text = format!("{base}[initial]\nstate = [1, 2, 3]\n");
+        let e = prepare(&text);
+        assert!(
+            e.starts_with(&format!(
+                "s.toml{} `initial.state`: model `st`: has 7 states",
+                found(&text, "[1, 2, 3]")
+            )),
+            "{e}"
+        );
+        assert!(e.ends_with("got 3"), "{e}");
     }
 
     #[test]
