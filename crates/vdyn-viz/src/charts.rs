@@ -7,6 +7,7 @@
 
 use crate::VizError;
 use crate::plot::ImageFormat;
+use crate::typeset::Typeset;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::sync::OnceLock;
@@ -103,9 +104,14 @@ where
         (lo, hi)
     });
     let (y0, y1) = chart.y_range.unwrap_or_else(|| range(all().map(|p| p.1), true));
+    // Tick labels with the decimals their step needs (`15`, not `15.0`), never `-0`.
+    let (x_ticks, y_ticks) = (crate::plot::Ticks::new(x0, x1, 10), crate::plot::Ticks::new(y0, y1, 10));
+    let right_margin = crate::plot::end_margin(&x_ticks.labels(x0, x1), 12, 10);
     let mut c = ChartBuilder::on(area)
         .caption(&chart.caption, ("sans-serif", 16))
         .margin(10)
+        // Room for half of the last x label, which is centred on the axis's end.
+        .margin_right(right_margin)
         .x_label_area_size(40)
         .y_label_area_size(72)
         .build_cartesian_2d(x0..x1, y0..y1)
@@ -116,6 +122,10 @@ where
         .label_style(("sans-serif", 12))
         .axis_desc_style(("sans-serif", 13))
         .light_line_style(RGBColor(238, 238, 238))
+        .x_labels(x_ticks.max)
+        .y_labels(y_ticks.max)
+        .x_label_formatter(&|v| x_ticks.label(*v))
+        .y_label_formatter(&|v| y_ticks.label(*v))
         .draw()
         .map_err(draw_err)?;
     let mut colour = 0usize;
@@ -217,11 +227,14 @@ pub fn render_charts(
         return Err(VizError::Option { option: "--plot", message: "nothing to plot".to_string() });
     }
     register_font()?;
+    let font = ab_glyph::FontRef::try_from_slice(crate::plot::FONT)
+        .map_err(|_| VizError::Draw("the embedded font could not be loaded".to_string()))?;
     match format {
         ImageFormat::Svg => {
             let mut text = String::new();
             {
-                let root = SVGBackend::with_string(&mut text, (width, height)).into_drawing_area();
+                let backend = Typeset::new(SVGBackend::with_string(&mut text, (width, height)), font, false);
+                let root = backend.into_drawing_area();
                 draw_all(&root, title, charts)?;
                 root.present().map_err(|e| VizError::Draw(e.to_string()))?;
             }
@@ -230,7 +243,10 @@ pub fn render_charts(
         ImageFormat::Png => {
             let mut pixels = vec![0u8; 3 * width as usize * height as usize];
             {
-                let root = BitMapBackend::with_buffer(&mut pixels, (width, height)).into_drawing_area();
+                // Text placed glyph by glyph with kerning, as the SVG's viewer places it.
+                let backend =
+                    Typeset::new(BitMapBackend::with_buffer(&mut pixels, (width, height)), font, true);
+                let root = backend.into_drawing_area();
                 draw_all(&root, title, charts)?;
                 root.present().map_err(|e| VizError::Draw(e.to_string()))?;
             }
@@ -276,6 +292,50 @@ mod tests {
         assert!(svg.contains("gear 1") && svg.contains("road load") && svg.contains("y [N]"));
         let png = render_charts("T", &[chart(), chart()], 600, 400, ImageFormat::Png).unwrap();
         assert_eq!(&png[1..4], b"PNG");
+    }
+
+    #[test]
+    fn png_text_is_kerned_and_sized_as_in_the_svg() {
+        // The title, 22 in plotters' size (an em of 22 / 1.24 px), centred at the top: its ink is
+        // as wide as its kerned advance (AV pairs kern strongly in DejaVu Sans), not 6.5 % larger.
+        let title = "AVAVAVAVAV";
+        let png = render_charts(title, &[chart()], 600, 400, ImageFormat::Png).unwrap();
+        let (first, last) = crate::typeset::ink_span(&png, 0..30).unwrap();
+        let want = crate::typeset::text_width(22.0 / crate::typeset::SIZE_PER_EM, title);
+        let ink = (last + 1 - first) as f64;
+        assert!((ink - want).abs() <= 2.0, "ink {ink} px vs the kerned advance {want} px");
+    }
+
+    #[test]
+    fn tick_labels_have_the_digits_of_their_step_and_room_at_the_end() {
+        let mut c = chart();
+        c.series[0].points = vec![(0.0, 15000.0), (0.3, -15000.0)];
+        c.x_range = Some((-0.3, 0.3));
+        let svg = String::from_utf8(render_charts("T", &[c], 600, 400, ImageFormat::Svg).unwrap()).unwrap();
+        // The SVG's text elements: (x, text).
+        let texts: Vec<(f64, String)> = svg
+            .split("<text")
+            .skip(1)
+            .filter_map(|t| {
+                let x = t.split("x=\"").nth(1)?.split('"').next()?.parse().ok()?;
+                let body = t.split('>').nth(1)?.split('<').next()?.trim().to_string();
+                Some((x, body))
+            })
+            .collect();
+        let labels: Vec<&str> = texts.iter().map(|(_, t)| t.as_str()).collect();
+        // Whole thousands without decimals, tenths with one; no negative zero.
+        assert!(
+            labels.contains(&"10000") && labels.contains(&"-15000") && labels.contains(&"0.3"),
+            "{labels:?}"
+        );
+        assert!(
+            !labels.iter().any(|l| l.ends_with("000.0") || *l == "-0" || l.starts_with("-0.0")),
+            "{labels:?}"
+        );
+        // The last x label is centred on the axis's end and fits in the picture.
+        let (x, _) = texts.iter().find(|(_, t)| t == "0.3").unwrap();
+        let half = 0.5 * crate::typeset::text_width(12.0 / crate::typeset::SIZE_PER_EM, "0.3");
+        assert!(x + half <= 600.0, "0.3 at {x} px, half {half} px");
     }
 
     #[test]

@@ -7,6 +7,7 @@
 
 use crate::VizError;
 use crate::plot::{ImageFormat, register_font};
+use crate::typeset::Typeset;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -92,11 +93,14 @@ pub fn render_charts(page: &ChartPage, format: ImageFormat) -> Result<Vec<u8>, V
         return Err(VizError::Option { option: "--plot", message: "no charts to draw".into() });
     }
     register_font()?;
+    let font = ab_glyph::FontRef::try_from_slice(crate::plot::FONT)
+        .map_err(|_| VizError::Draw("the embedded font could not be loaded".to_string()))?;
     match format {
         ImageFormat::Svg => {
             let mut text = String::new();
             {
-                let root = SVGBackend::with_string(&mut text, (w, h)).into_drawing_area();
+                let backend = Typeset::new(SVGBackend::with_string(&mut text, (w, h)), font, false);
+                let root = backend.into_drawing_area();
                 draw_page(&root, page)?;
                 root.present().map_err(|e| VizError::Draw(e.to_string()))?;
             }
@@ -105,7 +109,9 @@ pub fn render_charts(page: &ChartPage, format: ImageFormat) -> Result<Vec<u8>, V
         ImageFormat::Png => {
             let mut pixels = vec![0u8; 3 * w as usize * h as usize];
             {
-                let root = BitMapBackend::with_buffer(&mut pixels, (w, h)).into_drawing_area();
+                // Text placed glyph by glyph with kerning, as the SVG's viewer places it.
+                let backend = Typeset::new(BitMapBackend::with_buffer(&mut pixels, (w, h)), font, true);
+                let root = backend.into_drawing_area();
                 draw_page(&root, page)?;
                 root.present().map_err(|e| VizError::Draw(e.to_string()))?;
             }
@@ -159,9 +165,14 @@ where
             (x0, x1) = (c - half, c + half);
         }
     }
+    // Tick labels with the decimals their step needs (`15`, not `15.0`), never `-0`.
+    let (x_ticks, y_ticks) = (crate::plot::Ticks::new(x0, x1, 10), crate::plot::Ticks::new(y0, y1, 10));
+    let right_margin = crate::plot::end_margin(&x_ticks.labels(x0, x1), 12, 8);
     let mut ctx = ChartBuilder::on(cell)
         .caption(&chart.caption, ("sans-serif", 15))
         .margin(8)
+        // Room for half of the last x label, which is centred on the axis's end.
+        .margin_right(right_margin)
         .x_label_area_size(36)
         .y_label_area_size(70)
         .build_cartesian_2d(x0..x1, y0..y1)
@@ -173,6 +184,10 @@ where
         .axis_desc_style(("sans-serif", 13))
         .light_line_style(RGBColor(240, 240, 240))
         .max_light_lines(2)
+        .x_labels(x_ticks.max)
+        .y_labels(y_ticks.max)
+        .x_label_formatter(&|v| x_ticks.label(*v))
+        .y_label_formatter(&|v| y_ticks.label(*v))
         .draw()
         .map_err(draw_err)?;
     // The axes through the origin, where it is in view.
@@ -235,6 +250,18 @@ mod tests {
             width: 900,
             height: 600,
         }
+    }
+
+    #[test]
+    fn png_text_is_kerned_and_sized_as_in_the_svg() {
+        // The page title, 22 in plotters' size (an em of 22 / 1.24 px), centred at the top.
+        let mut p = page();
+        p.title = "AVAVAVAVAV".into();
+        let png = render_charts(&p, ImageFormat::Png).unwrap();
+        let (first, last) = crate::typeset::ink_span(&png, 0..28).unwrap();
+        let want = crate::typeset::text_width(22.0 / crate::typeset::SIZE_PER_EM, &p.title);
+        let ink = (last + 1 - first) as f64;
+        assert!((ink - want).abs() <= 2.0, "ink {ink} px vs the kerned advance {want} px");
     }
 
     #[test]

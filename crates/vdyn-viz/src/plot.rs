@@ -349,15 +349,15 @@ fn tick_step(lo: f64, hi: f64, max: usize) -> (f64, usize) {
 /// How an axis's ticks are labelled: at most `max` ticks `step` apart, with `decimals`
 /// decimals, in scientific notation for very large or very small magnitudes.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Ticks {
-    max: usize,
+pub(crate) struct Ticks {
+    pub(crate) max: usize,
     step: f64,
     decimals: usize,
     scientific: bool,
 }
 
 impl Ticks {
-    fn new(lo: f64, hi: f64, max: usize) -> Ticks {
+    pub(crate) fn new(lo: f64, hi: f64, max: usize) -> Ticks {
         let (step, decimals) = tick_step(lo, hi, max);
         let magnitude = lo.abs().max(hi.abs());
         let scientific = magnitude >= 1e6 || (magnitude > 0.0 && magnitude < 1e-3);
@@ -371,7 +371,7 @@ impl Ticks {
     }
 
     /// A tick's label, never `-0`.
-    fn label(&self, v: f64) -> String {
+    pub(crate) fn label(&self, v: f64) -> String {
         if v.abs() < 1e-9 * self.step {
             return if self.scientific { "0".to_string() } else { format!("{:.*}", self.decimals, 0.0) };
         }
@@ -379,11 +379,19 @@ impl Ticks {
     }
 
     /// The labels of the ticks on `lo..hi`.
-    fn labels(&self, lo: f64, hi: f64) -> Vec<String> {
+    pub(crate) fn labels(&self, lo: f64, hi: f64) -> Vec<String> {
         let first = (lo / self.step).ceil() as i64;
         let last = (hi / self.step).floor() as i64;
         (first..=last).map(|i| self.label(i as f64 * self.step)).collect()
     }
+}
+
+/// The right margin [px] that leaves room for half of the widest of `labels` (plotters size
+/// `size`), the last of which is centred on the axis's end; at least `min`.
+pub(crate) fn end_margin(labels: &[String], size: u32, min: u32) -> u32 {
+    let em = f64::from(size) / crate::typeset::SIZE_PER_EM;
+    let widest = labels.iter().map(|l| crate::typeset::text_width(em, l)).fold(0.0, f64::max);
+    ((widest / 2.0).ceil() as u32 + 4).max(min)
 }
 
 /// The labels of the ticks on `lo..hi` (at most `max`).

@@ -287,3 +287,16 @@ mod drawn {
         assert!((left[0] as f64 - centre[0] as f64 - 0.5 * width).abs() <= 1.5);
     }
 }
+
+/// For tests of the renderers: the first and last ink column of rows `rows` of an RGB PNG.
+#[cfg(test)]
+pub(crate) fn ink_span(png_bytes: &[u8], rows: std::ops::Range<usize>) -> Option<(usize, usize)> {
+    let decoder = png::Decoder::new(png_bytes);
+    let mut reader = decoder.read_info().ok()?;
+    let mut buf = vec![0u8; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).ok()?;
+    let w = info.width as usize;
+    let dark = |x: usize, y: usize| buf[3 * (y * w + x)] < 128;
+    let cols: Vec<usize> = (0..w).filter(|&x| rows.clone().any(|y| dark(x, y))).collect();
+    Some((*cols.first()?, *cols.last()?))
+}
