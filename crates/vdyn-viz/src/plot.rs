@@ -413,6 +413,14 @@ fn fitting_ticks<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, lo: f64, hi:
     ticks
 }
 
+/// Ticks for a vertical axis `length` px long: at most `max` (and at least 3), and no more than
+/// leave each label about 1.8 times its height, so that the labels of a short panel do not run
+/// into each other.
+fn vertical_ticks(lo: f64, hi: f64, length: f64, max: usize) -> Ticks {
+    let room = (length / (1.8 * f64::from(TICK_FONT))).floor().max(0.0) as usize;
+    Ticks::new(lo, hi, room.clamp(3, max))
+}
+
 /// The width of the widest text [px].
 fn widest<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, texts: &[String], size: u32) -> u32 {
     let font = TextStyle::from(("sans-serif", size).into_font());
@@ -569,9 +577,11 @@ where
         let right_margin = (widest(&left, &t_ticks.labels(tmin, tmax), TICK_FONT) / 2 + 4).max(8);
         for (i, ((display, name, values), cell)) in shown.iter().zip(cells.iter()).enumerate() {
             let (lo, hi) = ranges[i];
-            let y_ticks = Ticks::new(lo, hi, 5);
             // The bottom panel of each column carries the time axis's description.
             let bottom = i + cols >= shown.len();
+            let plot_h = f64::from(cell.dim_in_pixel().1) - 12.0 - if bottom { 46.0 } else { 22.0 };
+            let y_ticks = vertical_ticks(lo, hi, plot_h, 5);
+            let y_desc = format!("{} [{}]", display.label, display.unit);
             let mut chart = ChartBuilder::on(cell)
                 .margin_top(10)
                 .margin_bottom(2)
@@ -584,13 +594,13 @@ where
             let y_fmt = |v: &f64| y_ticks.label(*v);
             let x_fmt = |v: &f64| t_ticks.label(*v);
             let mut mesh = chart.configure_mesh();
-            mesh.y_desc(format!("{} [{}]", display.label, display.unit))
+            mesh.y_desc(y_desc.as_str())
                 .label_style(("sans-serif", TICK_FONT))
                 .axis_desc_style(("sans-serif", DESC_FONT))
                 .light_line_style(RGBColor(240, 240, 240))
                 .max_light_lines(2)
                 .x_labels(t_ticks.max)
-                .y_labels(5)
+                .y_labels(y_ticks.max)
                 .x_label_formatter(&x_fmt)
                 .y_label_formatter(&y_fmt);
             if bottom {
@@ -657,7 +667,7 @@ where
         }
         let x_ticks =
             fitting_ticks(&body, x0, x1, pw as f64 - f64::from(y_area) - f64::from(right_margin) - 4.0);
-        let y_ticks = Ticks::new(y0, y1, 8);
+        let y_ticks = vertical_ticks(y0, y1, f64::from(ph) - f64::from(x_area) - 12.0, 8);
         let mut chart = ChartBuilder::on(&body)
             .margin_top(10)
             .margin_bottom(2)
@@ -678,7 +688,7 @@ where
             .light_line_style(RGBColor(240, 240, 240))
             .max_light_lines(2)
             .x_labels(x_ticks.max)
-            .y_labels(8)
+            .y_labels(y_ticks.max)
             .x_label_formatter(&x_fmt)
             .y_label_formatter(&y_fmt)
             .draw()
@@ -728,6 +738,25 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_labels_of_a_short_vertical_axis_keep_apart() {
+        // The labels' centres are at least a line of text apart (DejaVu Sans: ascent − descent
+        // = 1.164 em, the em being 14 / 1.24 px), so they never overlap, on any axis of 60 px or
+        // more, whatever the range.
+        let em = f64::from(TICK_FONT) / crate::typeset::SIZE_PER_EM;
+        for (lo, hi) in [(-4.9, 10.3), (15.0, 18.2), (-9.0, 9.0), (0.0, 6800.0)] {
+            for length in (60..=600).step_by(10) {
+                let length = f64::from(length);
+                let ticks = vertical_ticks(lo, hi, length, 8);
+                let n = ticks.labels(lo, hi).len();
+                assert!(n >= 2, "{lo}..{hi} on {length} px: {n} labels");
+                let spacing = ticks.step / (hi - lo) * length;
+                assert!(spacing >= 1.164 * em, "{lo}..{hi} on {length} px: labels {spacing} px apart");
+            }
+            assert_eq!(vertical_ticks(lo, hi, 2000.0, 8), Ticks::new(lo, hi, 8), "a tall axis keeps its 8");
+        }
+    }
 
     #[test]
     fn envelope_keeps_peaks_and_ends() {
