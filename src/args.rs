@@ -401,7 +401,10 @@ impl AnyVector3 {
     fn parse(option: &str, text: &str) -> Result<Self, String> {
         let parts: Vec<&str> = text.split(',').collect();
         let [x, y, z] = parts.as_slice() else {
-            return Err(format!("{option}: `{text}` has {} components, expected 3 (x,y,z)", parts.len()));
+            return Err(format!(
+                "{option}: `{text}` has {}, expected 3 (x,y,z)",
+                vdyn::suggest::count(parts.len(), "component")
+            ));
         };
         let mut dimension = None;
         let mut parse = |part: &str| -> Result<Quantity, String> {

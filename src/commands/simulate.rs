@@ -109,7 +109,11 @@ pub struct RunFlags {
 fn parse_components(option: &str, text: &str, dims: &[Option<Dimension>], edge: &Edge) -> Result<Vec<f64>> {
     let parts: Vec<&str> = text.split(',').map(str::trim).collect();
     if parts.len() != dims.len() {
-        bail!("{option}: `{text}` has {} values, expected {}", parts.len(), dims.len());
+        bail!(
+            "{option}: `{text}` has {}, expected {}",
+            vdyn::suggest::count(parts.len(), "value"),
+            dims.len()
+        );
     }
     parts
         .iter()

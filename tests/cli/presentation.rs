@@ -248,3 +248,31 @@ fn simulate_without_output_says_nothing_was_written() {
     assert!(String::from_utf8(out.stdout).unwrap().contains("run written to"));
     assert!(file.exists());
 }
+
+#[test]
+fn one_value_is_one_value() {
+    crate::util::fails_with(
+        &[
+            "simulate",
+            "--model",
+            "st",
+            "--vehicle",
+            "bmw-320i",
+            "--init",
+            "0,0,0,20,0,0,0",
+            "--input",
+            "0",
+            "--duration",
+            "1s",
+        ],
+        &["--input: `0` has 1 value, expected 2"],
+    );
+    crate::util::fails_with(
+        &["kinematics", "--vehicle", "bmw-320i", "--velocity", "20", "--yaw-rate", "0.2"],
+        &["--velocity: `20` has 1 component, expected 2"],
+    );
+    crate::util::fails_with(
+        &["transform", "--yaw", "30deg", "--vector", "1,2", "--from", "body", "--to", "earth"],
+        &["--vector: `1,2` has 2 components, expected 3"],
+    );
+}

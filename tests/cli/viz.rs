@@ -241,7 +241,10 @@ fn plot_failures_are_one_line_and_name_the_problem() {
     fails_with(&["plot", &csv, "-o", dir.join("p.jpg").to_str().unwrap()], &["--output", ".svg or .png"]);
     fails_with(&["plot", &csv, "-o", s, "--size", "big"], &["--size", "WIDTHxHEIGHT"]);
     fails_with(&["plot", &csv, "-o", s, "--size", "100x50"], &["--size", "out of range"]);
-    fails_with(&["plot", &csv, "-o", s, "--columns", "torque"], &["`torque`", "the run has: t, cg_x"]);
+    fails_with(
+        &["plot", &csv, "-o", s, "--columns", "torque"],
+        &["--columns: `torque`", "(columns: t, cg_x"],
+    );
     fails_with(&["plot", &csv, "-o", s, "--columns", ","], &["--columns"]);
     let only_t = write(&dir, "t.csv", "t,speed\n0,1\n1,2\n");
     fails_with(&["plot", &only_t, "-o", s, "--columns", "path"], &["CG x position", "`cg_x`, `x`"]);

@@ -227,9 +227,20 @@ fn resolve_panels(run: &Run, options: &PlotOptions) -> Result<Vec<Panel>, VizErr
         let index = match run.index(name) {
             Some(i) => i,
             None => {
-                let (role, names) = aliases(name).unwrap_or(("requested column", &[]));
-                let tried: Vec<&str> = if names.is_empty() { vec![name] } else { names.to_vec() };
-                let (found, _) = run.find(role, &tried)?;
+                let Some((role, names)) = aliases(name) else {
+                    let known: Vec<&str> = run.names.iter().map(String::as_str).chain(["path"]).collect();
+                    let hint = vdyn::suggest::did_you_mean(name, known.iter().copied())
+                        .map_or_else(String::new, |best| format!(", did you mean `{best}`?"));
+                    return Err(VizError::Option {
+                        option: "--columns",
+                        message: format!(
+                            "`{name}` is not a column of {}{hint} (columns: {}; or `path`)",
+                            run.origin,
+                            run.names.join(", ")
+                        ),
+                    });
+                };
+                let (found, _) = run.find(role, names)?;
                 run.index(found).unwrap_or_default()
             }
         };
@@ -738,6 +749,16 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_unknown_column_is_named_with_the_nearest() {
+        let csv = "t,speed,yaw_rate\n0,1,0\n1,2,0.1\n";
+        let run = Run::from_csv(csv, "r.csv").unwrap();
+        let opts = PlotOptions { columns: vec!["speeed".into()], ..Default::default() };
+        let e = render_plot(&run, None, &opts, ImageFormat::Svg).unwrap_err().to_string();
+        assert!(e.starts_with("--columns: `speeed` is not a column of r.csv, did you mean `speed`?"), "{e}");
+        assert!(e.contains("(columns: t, speed, yaw_rate; or `path`)"), "{e}");
+    }
 
     #[test]
     fn the_labels_of_a_short_vertical_axis_keep_apart() {

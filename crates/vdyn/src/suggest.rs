@@ -31,6 +31,11 @@ pub fn edit_distance(a: &str, b: &str) -> usize {
     prev.last().copied().unwrap_or(0)
 }
 
+/// `n` and the noun, singular for one: `1 value`, `3 values` (the noun's plural adds `s`).
+pub fn count(n: usize, noun: &str) -> String {
+    if n == 1 { format!("1 {noun}") } else { format!("{n} {noun}s") }
+}
+
 /// The candidate nearest to `word`, if it is close enough to be a plausible typo (at most a
 /// third of the word's length in edits, and at least one).
 pub fn did_you_mean<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
@@ -117,6 +122,16 @@ pub fn line_column(text: &str, at: usize) -> (usize, usize) {
     let line = before.matches('\n').count() + 1;
     let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
     (line, column)
+}
+
+#[cfg(test)]
+mod count_tests {
+    #[test]
+    fn one_is_singular() {
+        assert_eq!(super::count(1, "value"), "1 value");
+        assert_eq!(super::count(0, "value"), "0 values");
+        assert_eq!(super::count(7, "component"), "7 components");
+    }
 }
 
 #[cfg(test)]

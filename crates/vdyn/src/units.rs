@@ -438,7 +438,7 @@ pub enum UnitError {
         value: f64,
     },
     /// A list had the wrong number of components.
-    #[error("`{text}` has {found} components, expected {expected} separated by commas")]
+    #[error("`{text}` has {}, expected {expected} separated by commas", crate::suggest::count(*.found, "component"))]
     WrongLength {
         /// The offending text.
         text: String,

@@ -267,7 +267,7 @@ pub enum RunFileError {
         name: String,
     },
     /// A data row has the wrong number of cells.
-    #[error("{origin}:{line}: {found} values, expected {expected} (one per header column)")]
+    #[error("{origin}:{line}: {}, expected {expected} (one per header column)", crate::suggest::count(*.found, "value"))]
     RowLength {
         /// The file name.
         origin: String,
@@ -359,7 +359,7 @@ pub enum RunFileError {
         name: String,
     },
     /// Writing: the metadata's units, or a row, do not match the columns.
-    #[error("{what} has {found} values, expected {expected} (one per column)")]
+    #[error("{what} has {}, expected {expected} (one per column)", crate::suggest::count(*.found, "value"))]
     Shape {
         /// What does not match (`the metadata's units`, `row 3`).
         what: String,
@@ -917,7 +917,7 @@ mod tests {
         }
         let columns = ["t".to_string(), "x".to_string()];
         let e = write(&meta, &columns, &[vec![0.0, 0.0], vec![1.0]]).unwrap_err().to_string();
-        assert_eq!(e, "row 2 has 1 values, expected 2 (one per column)");
+        assert_eq!(e, "row 2 has 1 value, expected 2 (one per column)");
         let e = write(&meta, &columns[..1], &[[0.0]]).unwrap_err().to_string();
         assert!(e.contains("`units` has 2 values, expected 1"), "{e}");
         let mut odd = meta;
