@@ -276,3 +276,41 @@ fn one_value_is_one_value() {
         &["--vector: `1,2` has 2 components, expected 3"],
     );
 }
+
+#[test]
+fn times_in_a_fault_message_read_as_written() {
+    // mb on a 70 ms Euler step rolls over and blows up; 13 steps of 0.07 s add up to
+    // 0.9100000000000001 in floating point. Every time in the message is a grid time i·0.07,
+    // written as such.
+    let out = vdyn()
+        .args([
+            "simulate",
+            "--model",
+            "mb",
+            "--vehicle",
+            "bmw-320i",
+            "--init",
+            "0,0,0,30,0,0,0",
+            "--input",
+            "0.4,0",
+            "--duration",
+            "20s",
+            "--step",
+            "70ms",
+            "--integrator",
+            "euler",
+        ])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8(out.stderr).unwrap();
+    let times: Vec<&str> = err.split("t = ").skip(1).map(|s| s.split(' ').next().unwrap()).collect();
+    assert!(times.len() >= 4, "{err}");
+    for t in times {
+        let v: f64 = t.parse().unwrap();
+        // The lift-off time is located between steps (3 decimals); the others are on the grid.
+        let on_grid = ((v / 0.07).round() * 0.07 - v).abs() < 1e-9;
+        assert!(t.len() <= 5, "`{t}` in: {err}");
+        assert!(on_grid || t.len() == 5, "`{t}` in: {err}");
+    }
+}

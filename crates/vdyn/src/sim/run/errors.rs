@@ -23,9 +23,12 @@ pub enum SimError {
     /// The state became NaN or infinite: the model left its domain (e.g. `mb` after a wheel
     /// lifted off and the body rolled over) or the step is too large for a stiff model.
     #[error(
-        "model `{model}`: the state became non-finite at t = {time} s (first non-finite state `{state}`, {count} of {total} states){}; the last finite state, at t = {last_time} s, had {largest}{}",
+        "model `{model}`: the state became non-finite at t = {t1} s (first non-finite state `{state}`, {count} of {total} states){}; the last finite state, at t = {t0} s, had {largest}{}",
         lift_time.map_or(String::new(), |t| format!(", after a wheel lifted off at t = {t:.3} s")),
-        if lift_time.is_some() { " (the model has no lift-off or rollover mechanics; its state grew without bound)" } else { " (try a smaller step, or check the inputs)" }
+        if lift_time.is_some() { " (the model has no lift-off or rollover mechanics; its state grew without bound)" } else { " (try a smaller step, or check the inputs)" },
+        // Times as a reader writes them (0.6, not 0.6000000000000001).
+        t1 = crate::units::format_number(*time),
+        t0 = crate::units::format_number(*last_time)
     )]
     NonFinite {
         /// The model's name.
@@ -86,8 +89,10 @@ impl std::fmt::Display for Diverged {
         let last = self.partial.rows.last().and_then(|r| r.first()).copied().unwrap_or(0.0);
         write!(
             f,
-            "the run stopped at t = {} s: {}; the {rows} rows up to t = {last} s were kept",
-            self.time, self.message
+            "the run stopped at t = {} s: {}; the {rows} rows up to t = {} s were kept",
+            crate::units::format_number(self.time),
+            self.message,
+            crate::units::format_number(last)
         )
     }
 }
