@@ -42,7 +42,8 @@ anywhere (a Slurm job array, a Kubernetes indexed Job, GNU parallel) and join th
 `vdyn sweep merge shard-*.csv -o summary.csv`.
 
 Summary CSV: run (the index), the varied values (SI), status (`ok` or the error), then the final
-state (final.<state>), then end_time_s, stop_reason, peak_lat_accel_mps2, peak_yaw_rate_radps,
+state (final.<state>, SI: the units of `vdyn models show MODEL`, angles and rates in rad, rad/s),
+then end_time_s, stop_reason, peak_lat_accel_mps2, peak_yaw_rate_radps,
 final_speed_mps, distance_m, cones_hit, max_path_error_m, rms_path_error_m, steps. A run that fails
 (a diverging state, an impossible parameter) keeps its row with the error as its status.
 
@@ -52,7 +53,8 @@ sweep. --json prints the counts and every row as JSON on stdout (the CSV then go
 given with -o).
 
 Ctrl-C stops cleanly: runs not started are skipped, the rows finished so far are written, and the
-exit code is non-zero. A progress bar shows on a terminal and stays off in a pipe.";
+exit code is non-zero. A progress bar (redrawn at most ten times a second) shows on a terminal and
+stays off in a pipe.";
 
 /// The sweep finished, and some of its runs failed (exit status 3, see `main`).
 #[derive(Debug)]
