@@ -87,13 +87,17 @@ pub fn run(a: &ModelsArgs) -> Result<()> {
             if !i.standstill.is_empty() {
                 t.text("standstill", i.standstill);
             }
+            // The units in one column, so that the descriptions line up.
+            let unit_w =
+                i.states.iter().chain(i.inputs).map(|s| s.unit.chars().count() + 2).max().unwrap_or(0);
+            let unit = |s: &vdyn::models::Signal| format!("{:<unit_w$}", format!("[{}]", s.unit));
             t.heading(format!("States ({}, in order)", i.states.len()));
             for (k, s) in i.states.iter().enumerate() {
-                t.text(format!("{:>2} {}", k + 1, s.name), format!("[{}]  {}", s.unit, s.description));
+                t.text(format!("{:>2} {}", k + 1, s.name), format!("{}  {}", unit(s), s.description));
             }
             t.heading(format!("Inputs ({}, in order)", i.inputs.len()));
             for (k, s) in i.inputs.iter().enumerate() {
-                t.text(format!("{:>2} {}", k + 1, s.name), format!("[{}]  {}", s.unit, s.description));
+                t.text(format!("{:>2} {}", k + 1, s.name), format!("{}  {}", unit(s), s.description));
             }
             print(&t.render())
         }

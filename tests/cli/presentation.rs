@@ -314,3 +314,24 @@ fn times_in_a_fault_message_read_as_written() {
         assert!(on_grid || t.len() == 5, "`{t}` in: {err}");
     }
 }
+
+#[test]
+fn models_show_lines_its_descriptions_up() {
+    for model in ["st", "mb", "rigid6"] {
+        let t = text(&["models", "show", model]);
+        // Every state and input row: `  N name  [unit]  description`; the descriptions start
+        // in one column.
+        let starts: Vec<usize> = t
+            .lines()
+            .filter(|l| l.contains("] "))
+            .filter(|l| l.trim_start().split(' ').next().is_some_and(|n| n.parse::<usize>().is_ok()))
+            .map(|l| {
+                // In characters: units such as kg·m/s are wider in bytes.
+                let close = l.find("] ").unwrap();
+                l[..=close].chars().count() + l[close + 1..].chars().take_while(|c| *c == ' ').count()
+            })
+            .collect();
+        assert!(starts.len() >= 4, "{t}");
+        assert!(starts.iter().all(|s| *s == starts[0]), "{model}: {starts:?}\n{t}");
+    }
+}
