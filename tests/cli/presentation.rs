@@ -335,3 +335,41 @@ fn models_show_lines_its_descriptions_up() {
         assert!(starts.iter().all(|s| *s == starts[0]), "{model}: {starts:?}\n{t}");
     }
 }
+
+#[test]
+fn the_sweep_summary_writes_numbers_as_the_run_file_does() {
+    // Straight ahead with the heading a hair short of π: final y = v·t·sin(ψ0), some 1e-14 m,
+    // written as 3.2e-14, not with fourteen zeros; the straight run's zero steer and slip as 0.
+    let csv = text(&[
+        "sweep",
+        "--model",
+        "st",
+        "--vehicle",
+        "bmw-320i",
+        "--init",
+        "0,0,0,20,3.14159265358979,0,0",
+        "--input",
+        "0,0",
+        "--duration",
+        "1s",
+        "--vary",
+        "init.v=10m/s..30m/s",
+        "--runs",
+        "2",
+        "-o",
+        "-",
+    ]);
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    for (line, v) in lines.zip([10.0, 30.0]) {
+        let fields: Vec<&str> = line.split(',').collect();
+        assert!(fields.iter().all(|f| f.len() < 24 && !has_negative_zero(f)), "{line}");
+        let y: f64 = fields[col("final.y")].parse().unwrap();
+        // The heading as typed, parsed as the CLI parses it (not π itself: its sine is the point).
+        let heading: f64 = "3.14159265358979".parse().unwrap();
+        let want = v * 1.0 * heading.sin();
+        assert!((y - want).abs() < 1e-3 * want.abs(), "{y} vs {want}");
+        assert!(fields[col("final.y")].contains('e'), "{line}");
+    }
+}

@@ -744,28 +744,31 @@ impl SweepResult {
     }
 
     /// The summary CSV: the header, then one line per member. A failed run keeps its row, with
-    /// `error: ...` as its status and the other fields empty.
+    /// `error: ...` as its status and the other fields empty. Numbers are written as in the run
+    /// file ([`crate::sim::run_file::format_value`]): shortest round-trip digits, `1e-14` rather
+    /// than fourteen zeros, never `-0`.
     pub fn to_csv(&self) -> String {
+        let num = crate::sim::run_file::format_value;
         let mut text = self.columns.join(",") + "\n";
         for m in &self.members {
             let mut row: Vec<String> = vec![m.index.to_string()];
-            row.extend(m.values.iter().map(|v| format!("{v}")));
+            row.extend(m.values.iter().map(|v| num(*v)));
             match &m.outcome {
                 Ok(run) => {
                     row.push(run.note.as_deref().map_or_else(|| "ok".to_string(), csv_field));
                     for j in 0..self.states {
                         let v = run.final_state.as_ref().and_then(|x| x.get(j));
-                        row.push(v.map_or_else(String::new, |v| format!("{v}")));
+                        row.push(v.map_or_else(String::new, |v| num(*v)));
                     }
                     let s = &run.summary;
-                    let opt = |v: Option<f64>| v.map_or_else(String::new, |x| format!("{x}"));
+                    let opt = |v: Option<f64>| v.map_or_else(String::new, num);
                     row.extend([
-                        format!("{}", s.end_time_s),
+                        num(s.end_time_s),
                         s.stop_reason.to_string(),
-                        format!("{}", s.peak_lat_accel_mps2),
-                        format!("{}", s.peak_yaw_rate_radps),
-                        format!("{}", s.final_speed_mps),
-                        format!("{}", s.distance_m),
+                        num(s.peak_lat_accel_mps2),
+                        num(s.peak_yaw_rate_radps),
+                        num(s.final_speed_mps),
+                        num(s.distance_m),
                         s.cones_hit.to_string(),
                         opt(s.max_path_error_m),
                         opt(s.rms_path_error_m),

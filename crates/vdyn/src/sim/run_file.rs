@@ -391,6 +391,14 @@ fn push_number(out: &mut String, v: f64) {
     };
 }
 
+/// `v` as the run file writes it: the shortest decimal that reads back to the same bits (plain
+/// between 10⁻⁵ and 10¹⁶, `1.5e-7` style outside), a negative zero as `0`.
+pub fn format_value(v: f64) -> String {
+    let mut out = String::new();
+    push_number(&mut out, v);
+    out
+}
+
 /// The fewest decimals `d` ≤ 9 for which `step`·10^d is a whole number (within 10⁻⁶):
 /// the resolution of a time grid with this step. `None` for a step that needs more.
 pub fn step_decimals(step: f64) -> Option<usize> {
