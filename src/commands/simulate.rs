@@ -332,12 +332,17 @@ pub fn run(a: &SimulateArgs, edge: &Edge) -> Result<()> {
         }
         None => None,
     };
-    if a.output.is_none() {
-        eprintln!("{NOT_WRITTEN}");
-    }
+    // After the table or the JSON, so that it is the last thing a terminal shows.
+    let not_written = || {
+        if a.output.is_none() {
+            eprintln!("{NOT_WRITTEN}");
+        }
+    };
     if a.json {
         crate::finite::ensure_finite(&rec.summary)?;
-        return crate::output::print_json(&rec.summary);
+        crate::output::print_json(&rec.summary)?;
+        not_written();
+        return Ok(());
     }
     if stdout_used {
         // The table is not printed when the run or the summary go to standard output: its
@@ -351,6 +356,7 @@ pub fn run(a: &SimulateArgs, edge: &Edge) -> Result<()> {
             print(&crate::commands::animate::report_table(r))?;
         }
     }
+    not_written();
     Ok(())
 }
 
