@@ -344,11 +344,12 @@ pub fn run(a: &SweepArgs, edge: &Edge) -> Result<()> {
     }
     if !to_stdout {
         eprintln!(
-            "vdyn sweep: {written} runs (shard {}/{} of {}) on {threads} thread{} written to {}",
+            "vdyn sweep: {} (shard {}/{} of {}) on {} written to {}",
+            vdyn::suggest::count(written, "run"),
             shard.index,
             shard.count,
             result.total,
-            if threads == 1 { "" } else { "s" },
+            vdyn::suggest::count(threads, "thread"),
             a.output.display()
         );
     }
@@ -425,8 +426,10 @@ fn merge(inputs: &[PathBuf], output: &Path, expect: Option<usize>) -> Result<()>
     if expect.is_none() && missing > 0 {
         let first_gap = rows.iter().enumerate().find(|(k, (i, _))| k != i).map_or(0, |(k, _)| k);
         eprintln!(
-            "warning: {missing} runs below the largest index are missing (the first is run {first_gap}): \
-             is a shard missing? (--expect N makes this an error)"
+            "warning: {} below the largest index {} missing (the first is run {first_gap}): \
+             is a shard missing? (--expect N makes this an error)",
+            vdyn::suggest::count(missing, "run"),
+            if missing == 1 { "is" } else { "are" }
         );
     }
     let runs = rows.len();
@@ -440,9 +443,9 @@ fn merge(inputs: &[PathBuf], output: &Path, expect: Option<usize>) -> Result<()>
     }
     crate::outfile::write_path("--output", output, &text)?;
     eprintln!(
-        "vdyn sweep merge: {runs} runs from {} file{} written to {}",
-        inputs.len(),
-        if inputs.len() == 1 { "" } else { "s" },
+        "vdyn sweep merge: {} from {} written to {}",
+        vdyn::suggest::count(runs, "run"),
+        vdyn::suggest::count(inputs.len(), "file"),
         output.display()
     );
     Ok(())

@@ -373,3 +373,68 @@ fn the_sweep_summary_writes_numbers_as_the_run_file_does() {
         assert!(fields[col("final.y")].contains('e'), "{line}");
     }
 }
+
+#[test]
+fn sweep_and_merge_say_what_they_wrote() {
+    let dir = crate::util::scratch("presentation-sweep");
+    let base = [
+        "sweep",
+        "--model",
+        "st",
+        "--vehicle",
+        "bmw-320i",
+        "--init",
+        "0,0,0,20,0,0,0",
+        "--input",
+        "0,0",
+        "--duration",
+        "0.1s",
+        "--vary",
+        "init.v=10m/s..30m/s",
+        "--runs",
+        "3",
+    ];
+    let mut shards = Vec::new();
+    for (k, threads, word) in [(1, "1", "1 thread "), (2, "2", "2 threads ")] {
+        let out = dir.join(format!("shard-{k}.csv"));
+        let mut args = base.to_vec();
+        let shard = format!("{k}/2");
+        args.extend(["--shard", &shard, "--threads", threads, "-o", out.to_str().unwrap()]);
+        let err = String::from_utf8(run(&args).stderr).unwrap();
+        // Runs 0 and 2 in shard 1, run 1 in shard 2 (index mod 2).
+        let runs = if k == 1 { "2 runs" } else { "1 run" };
+        let want = format!("vdyn sweep: {runs} (shard {k}/2 of 3) on {word}written to {}", out.display());
+        assert!(err.contains(&want), "{err}");
+        shards.push(out);
+    }
+    let merged = dir.join("summary.csv");
+    let err = String::from_utf8(
+        run(&[
+            "sweep",
+            "merge",
+            shards[0].to_str().unwrap(),
+            shards[1].to_str().unwrap(),
+            "-o",
+            merged.to_str().unwrap(),
+        ])
+        .stderr,
+    )
+    .unwrap();
+    let rows = std::fs::read_to_string(&merged).unwrap().lines().count() - 1;
+    assert_eq!(rows, 3);
+    assert!(
+        err.contains(&format!("vdyn sweep merge: 3 runs from 2 files written to {}", merged.display())),
+        "{err}"
+    );
+    // One shard, one run: singular.
+    let one = dir.join("one.csv");
+    let err = String::from_utf8(
+        run(&["sweep", "merge", shards[1].to_str().unwrap(), "-o", one.to_str().unwrap()]).stderr,
+    )
+    .unwrap();
+    assert!(
+        err.contains(&format!("vdyn sweep merge: 1 run from 1 file written to {}", one.display())),
+        "{err}"
+    );
+    assert!(err.contains("warning: 1 run below the largest index is missing (the first is run 0)"), "{err}");
+}
