@@ -243,9 +243,11 @@ pub fn run(a: &SweepArgs, edge: &Edge) -> Result<()> {
     if let Some(SweepAction::Merge { inputs, output, expect }) = &a.action {
         return merge(inputs, output, *expect);
     }
+    let mut from_file = None;
     let (scenario, vary, runs, sampling, seed) = match &a.sweep_file {
         Some(path) => {
             let file = SweepFile::load(path).map_err(with_flag)?;
+            from_file = Some((path.clone(), file.clone()));
             (
                 Some(file.scenario),
                 file.vary,
@@ -270,7 +272,29 @@ pub fn run(a: &SweepArgs, edge: &Edge) -> Result<()> {
         bail!("nothing to vary: give --vary NAME=LO..HI (or a [[vary]] table in the sweep file)");
     }
     let (vehicle, prepared) = prepare_run(scenario.as_deref(), &a.run, edge)?;
-    let sweep = Sweep::new(vehicle, prepared, &vary, sampling, runs, seed, &edge.ctx).map_err(with_flag)?;
+    let sweep = Sweep::new(vehicle, prepared, &vary, sampling, runs, seed, &edge.ctx).map_err(|e| {
+        // A variation of a sweep file is named by its place in the file, not as a --vary flag.
+        let name = match &e {
+            SweepError::Variation { name, .. }
+            | SweepError::BadTarget { name }
+            | SweepError::Duplicate { name } => Some(name.clone()),
+            _ => None,
+        };
+        match (&from_file, name) {
+            (Some((path, file)), Some(name)) => {
+                let at = file.vary_position(&name).map_or(String::new(), |(l, c)| format!(":{l}:{c}"));
+                let message = match e {
+                    SweepError::Variation { message, .. } => message,
+                    other => {
+                        let text = other.to_string();
+                        text.strip_prefix(&format!("`{name}`: ")).map_or(text.clone(), str::to_string)
+                    }
+                };
+                anyhow!("{}{at}: [[vary]] name = `{name}`: {message}", path.display())
+            }
+            _ => with_flag(e),
+        }
+    })?;
     let shard = a.shard.as_deref().map(Shard::parse).transpose().map_err(with_flag)?.unwrap_or(Shard::ALL);
     // A missing output directory fails now, not after the whole sweep has run.
     crate::outfile::check_path("--output", &a.output)?;

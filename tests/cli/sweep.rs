@@ -246,3 +246,30 @@ fn some_failed_runs_are_counted_and_exit_with_status_3() {
     assert_eq!(status.len(), 200);
     assert_eq!(status.iter().filter(|s| s.starts_with("error: ")).count(), impossible, "{status:?}");
 }
+
+#[test]
+fn a_sweep_files_bad_variation_is_named_by_its_line_and_column() {
+    let dir = crate::util::scratch("sweep-file-positions");
+    let scenario = crate::util::repo().join("examples/scenarios/step-steer.toml");
+    for (name, says) in [
+        ("init.vv", "model `st` has no state `vv`, did you mean `v`?"),
+        ("mass", "the name must start with `init.`, `input.` or `vehicle.`"),
+    ] {
+        let text = format!(
+            "scenario = {:?}\nruns = 2\n\n[[vary]]\nname = \"init.v\"\nlo = \"60 km/h\"\nhi = \"120 km/h\"\n\n[[vary]]\nname = \"{name}\"\nlo = \"1\"\nhi = \"2\"\n",
+            scenario.display().to_string()
+        );
+        let file = dir.join("sweep.toml");
+        std::fs::write(&file, &text).unwrap();
+        // The oracle: where `"name"` of the second table is, found by searching the text.
+        let needle = format!("\"{name}\"");
+        let (n, line) = text.lines().enumerate().find(|(_, l)| l.contains(&needle)).unwrap();
+        let at = format!(
+            "{}:{}:{}: [[vary]] name = `{name}`: {says}",
+            file.display(),
+            n + 1,
+            line.find(&needle).unwrap() + 1
+        );
+        fails_with(&["sweep".as_ref(), file.as_os_str(), "-o".as_ref(), "-".as_ref()], &[&at]);
+    }
+}

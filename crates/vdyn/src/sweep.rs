@@ -421,9 +421,39 @@ pub struct SweepFile {
     pub seed: Option<u64>,
     /// The variations.
     pub vary: Vec<VarySpec>,
+    /// The line and column (1-based) of each `[[vary]]` table's `name` value, in file order
+    /// ([`SweepFile::load`]).
+    #[serde(skip)]
+    name_positions: Vec<Option<(usize, usize)>>,
+}
+
+/// The line and column of the `name` value of each `[[vary]]` table of a sweep file's text.
+fn vary_name_positions(text: &str) -> Vec<Option<(usize, usize)>> {
+    let Ok(root) = toml::de::DeTable::parse(text) else { return Vec::new() };
+    let Some((_, vary)) = root.get_ref().iter().find(|(k, _)| k.get_ref() == "vary") else {
+        return Vec::new();
+    };
+    let toml::de::DeValue::Array(tables) = vary.get_ref() else { return Vec::new() };
+    tables
+        .iter()
+        .map(|t| match t.get_ref() {
+            toml::de::DeValue::Table(table) => table
+                .iter()
+                .find(|(k, _)| k.get_ref() == "name")
+                .map(|(_, v)| crate::suggest::line_column(text, v.span().start)),
+            _ => None,
+        })
+        .collect()
 }
 
 impl SweepFile {
+    /// The line and column of the `name = "..."` of the first `[[vary]]` table that varies
+    /// `name`, for errors about that variation.
+    pub fn vary_position(&self, name: &str) -> Option<(usize, usize)> {
+        let i = self.vary.iter().position(|v| v.name == name)?;
+        self.name_positions.get(i).copied().flatten()
+    }
+
     /// Reads a sweep file; its `scenario` is resolved against the file's directory.
     ///
     /// # Errors
@@ -439,6 +469,7 @@ impl SweepFile {
             origin,
         })?;
         file.scenario = path.parent().unwrap_or(Path::new(".")).join(&file.scenario);
+        file.name_positions = vary_name_positions(&text);
         Ok(file)
     }
 }
