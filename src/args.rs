@@ -498,6 +498,7 @@ impl GravityArg {
 pub fn read_vehicle(spec: &str, units: &UnitContext) -> Result<Vehicle> {
     Vehicle::load(spec, units).map_err(|e| match e {
         vdyn::VehicleError::Io { path, message } => anyhow!("--vehicle: cannot read `{path}`: {message}"),
+        e @ vdyn::VehicleError::UnknownPreset { .. } => anyhow!("--vehicle: {e}"),
         e => e.into(),
     })
 }

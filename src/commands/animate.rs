@@ -154,7 +154,9 @@ fn choose_vehicle(
         return Ok((meta.vehicle.clone(), "run metadata"));
     }
     if let Some(name) = run.comments.get("vehicle") {
-        let v = load_vehicle(name, edge).with_context(|| format!("the run's `# vehicle: {name}` comment"))?;
+        let v = Vehicle::load(name, &edge.ctx)
+            .map_err(anyhow::Error::from)
+            .with_context(|| format!("the run's `# vehicle: {name}` comment"))?;
         return Ok((v, "# vehicle: comment"));
     }
     Ok((Vehicle::preset(if has_hitch { "semi-trailer-truck" } else { "bmw-320i" })?, "default"))

@@ -282,7 +282,8 @@ impl TireModelArgs {
             }
             ModelArg::Pac2002 => {
                 let name = self.coefficients_of.as_deref().unwrap_or("bmw-320i");
-                let vehicle = load_vehicle(name, edge)?;
+                let vehicle =
+                    vdyn::Vehicle::load(name, &edge.ctx).map_err(|e| anyhow!("--coefficients-of: {e}"))?;
                 let Some(p) = vehicle.tire.clone() else {
                     bail!("--coefficients-of: vehicle `{name}` has no [tire] PAC2002 coefficients");
                 };

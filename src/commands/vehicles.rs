@@ -1,6 +1,5 @@
 //! `vdyn vehicles`: list the presets, or show one as TOML.
 
-use crate::args::read_vehicle;
 use crate::output::{Table, print, print_json};
 use anyhow::Result;
 use clap::{Args, Subcommand};
@@ -44,14 +43,14 @@ pub fn run(a: &VehiclesArgs) -> Result<()> {
     match &a.action {
         Some(VehiclesAction::Show { name, json }) => {
             if *json || a.json {
-                let v = read_vehicle(name, &vdyn::UnitContext::default())?;
+                let v = Vehicle::load(name, &vdyn::UnitContext::default())?;
                 return print_json(&serde_json::json!({ "vehicle": v, "warnings": [] }));
             }
             if let Some(p) = find_preset(name) {
                 let v = Vehicle::preset(p.name)?;
                 return print(&format!("{}{}", p.toml, tire_comment(&v)));
             }
-            let v = read_vehicle(name, &vdyn::UnitContext::default())?;
+            let v = Vehicle::load(name, &vdyn::UnitContext::default())?;
             print(&format!("{}{}", v.to_toml(), tire_comment(&v)))
         }
         None => {

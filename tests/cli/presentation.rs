@@ -438,3 +438,14 @@ fn sweep_and_merge_say_what_they_wrote() {
     );
     assert!(err.contains("warning: 1 run below the largest index is missing (the first is run 0)"), "{err}");
 }
+
+#[test]
+fn an_unknown_preset_is_named_with_its_option() {
+    crate::util::fails_with(&["loads", "--vehicle", "bmw-3"], &["--vehicle: unknown vehicle preset `bmw-3`"]);
+    crate::util::fails_with(
+        &["tire", "--model", "pac2002", "--coefficients-of", "nope"],
+        &["--coefficients-of: unknown vehicle preset `nope`"],
+    );
+    // A positional name is not an option.
+    crate::util::fails_with(&["vehicles", "show", "nope"], &["error: unknown vehicle preset `nope`"]);
+}
