@@ -7,8 +7,9 @@ use anyhow::{Context, Result, anyhow, bail};
 use clap::{Args, Subcommand};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
 use vdyn::sim::Recorded;
 use vdyn::sweep::{
     DEFAULT_RUNS, DEFAULT_SEED, Sampling, Shard, Sweep, SweepError, SweepFile, SweepObserver, SweepOptions,
@@ -41,7 +42,8 @@ anywhere (a Slurm job array, a Kubernetes indexed Job, GNU parallel) and join th
 `vdyn sweep merge shard-*.csv -o summary.csv`.
 
 Summary CSV: run (the index), the varied values (SI), status (`ok` or the error), then the final
-state (final.<state>), then end_time_s, stop_reason, peak_lat_accel_mps2, peak_yaw_rate_radps,
+state (final.<state>, SI: the units of `vdyn models show MODEL`, angles and rates in rad, rad/s),
+then end_time_s, stop_reason, peak_lat_accel_mps2, peak_yaw_rate_radps,
 final_speed_mps, distance_m, cones_hit, max_path_error_m, rms_path_error_m, steps. A run that fails
 (a diverging state, an impossible parameter) keeps its row with the error as its status.
 
@@ -51,7 +53,8 @@ sweep. --json prints the counts and every row as JSON on stdout (the CSV then go
 given with -o).
 
 Ctrl-C stops cleanly: runs not started are skipped, the rows finished so far are written, and the
-exit code is non-zero. A progress bar shows on a terminal and stays off in a pipe.";
+exit code is non-zero. A progress bar (redrawn at most ten times a second) shows on a terminal and
+stays off in a pipe.";
 
 /// The sweep finished, and some of its runs failed (exit status 3, see `main`).
 #[derive(Debug)]
@@ -158,6 +161,42 @@ struct Observer<'a> {
     stop: &'a AtomicBool,
     keep: Option<&'a Path>,
     progress: &'a indicatif::ProgressBar,
+    /// Runs done so far.
+    done: AtomicU64,
+    /// The time origin of the throttle's clock.
+    started: Instant,
+    throttle: Throttle,
+}
+
+/// At most one redraw per `interval`: thousands of short runs would otherwise redraw the bar
+/// thousands of times a second. The clock is passed in, so that the rule is tested without waiting.
+#[derive(Debug)]
+struct Throttle {
+    interval: Duration,
+    /// The time of the last redraw since the clock's origin; `None` before the first.
+    last: Mutex<Option<Duration>>,
+}
+
+impl Throttle {
+    /// Ten redraws a second at most.
+    const PROGRESS: Duration = Duration::from_millis(100);
+
+    fn new(interval: Duration) -> Throttle {
+        Throttle { interval, last: Mutex::new(None) }
+    }
+
+    /// True when a redraw is due at `now` (the first call, or `interval` after the last redraw),
+    /// which then counts as the last redraw.
+    fn due(&self, now: Duration) -> bool {
+        let Ok(mut last) = self.last.lock() else { return false };
+        match *last {
+            Some(t) if now.saturating_sub(t) < self.interval => false,
+            _ => {
+                *last = Some(now);
+                true
+            }
+        }
+    }
 }
 
 impl SweepObserver for Observer<'_> {
@@ -176,7 +215,10 @@ impl SweepObserver for Observer<'_> {
     }
 
     fn done(&self, _index: usize) {
-        self.progress.inc(1);
+        let n = self.done.fetch_add(1, Ordering::SeqCst) + 1;
+        if self.throttle.due(self.started.elapsed()) {
+            self.progress.set_position(n);
+        }
     }
 }
 
@@ -201,9 +243,11 @@ pub fn run(a: &SweepArgs, edge: &Edge) -> Result<()> {
     if let Some(SweepAction::Merge { inputs, output, expect }) = &a.action {
         return merge(inputs, output, *expect);
     }
+    let mut from_file = None;
     let (scenario, vary, runs, sampling, seed) = match &a.sweep_file {
         Some(path) => {
             let file = SweepFile::load(path).map_err(with_flag)?;
+            from_file = Some((path.clone(), file.clone()));
             (
                 Some(file.scenario),
                 file.vary,
@@ -228,7 +272,29 @@ pub fn run(a: &SweepArgs, edge: &Edge) -> Result<()> {
         bail!("nothing to vary: give --vary NAME=LO..HI (or a [[vary]] table in the sweep file)");
     }
     let (vehicle, prepared) = prepare_run(scenario.as_deref(), &a.run, edge)?;
-    let sweep = Sweep::new(vehicle, prepared, &vary, sampling, runs, seed, &edge.ctx).map_err(with_flag)?;
+    let sweep = Sweep::new(vehicle, prepared, &vary, sampling, runs, seed, &edge.ctx).map_err(|e| {
+        // A variation of a sweep file is named by its place in the file, not as a --vary flag.
+        let name = match &e {
+            SweepError::Variation { name, .. }
+            | SweepError::BadTarget { name }
+            | SweepError::Duplicate { name } => Some(name.clone()),
+            _ => None,
+        };
+        match (&from_file, name) {
+            (Some((path, file)), Some(name)) => {
+                let at = file.vary_position(&name).map_or(String::new(), |(l, c)| format!(":{l}:{c}"));
+                let message = match e {
+                    SweepError::Variation { message, .. } => message,
+                    other => {
+                        let text = other.to_string();
+                        text.strip_prefix(&format!("`{name}`: ")).map_or(text.clone(), str::to_string)
+                    }
+                };
+                anyhow!("{}{at}: [[vary]] name = `{name}`: {message}", path.display())
+            }
+            _ => with_flag(e),
+        }
+    })?;
     let shard = a.shard.as_deref().map(Shard::parse).transpose().map_err(with_flag)?.unwrap_or(Shard::ALL);
     // A missing output directory fails now, not after the whole sweep has run.
     crate::outfile::check_path("--output", &a.output)?;
@@ -254,7 +320,14 @@ pub fn run(a: &SweepArgs, edge: &Edge) -> Result<()> {
     }
     let planned = sweep.plan().shard_indices(shard).count();
     let progress = progress_bar(planned as u64);
-    let observer = Observer { stop: &stop, keep: a.keep_runs.as_deref(), progress: &progress };
+    let observer = Observer {
+        stop: &stop,
+        keep: a.keep_runs.as_deref(),
+        progress: &progress,
+        done: AtomicU64::new(0),
+        started: Instant::now(),
+        throttle: Throttle::new(Throttle::PROGRESS),
+    };
     let result = pool.install(|| vdyn::sweep::run(&sweep, &SweepOptions { shard }, &observer));
     progress.finish_and_clear();
 
@@ -295,11 +368,12 @@ pub fn run(a: &SweepArgs, edge: &Edge) -> Result<()> {
     }
     if !to_stdout {
         eprintln!(
-            "vdyn sweep: {written} runs (shard {}/{} of {}) on {threads} thread{} written to {}",
+            "vdyn sweep: {} (shard {}/{} of {}) on {} written to {}",
+            vdyn::suggest::count(written, "run"),
             shard.index,
             shard.count,
             result.total,
-            if threads == 1 { "" } else { "s" },
+            vdyn::suggest::count(threads, "thread"),
             a.output.display()
         );
     }
@@ -314,7 +388,12 @@ fn progress_bar(len: u64) -> indicatif::ProgressBar {
     if !std::io::stderr().is_terminal() || len < 2 {
         return indicatif::ProgressBar::hidden();
     }
-    let bar = indicatif::ProgressBar::new(len);
+    // The observer's throttle sets the position at most ten times a second; the draw target
+    // holds to the same rate.
+    let bar = indicatif::ProgressBar::with_draw_target(
+        Some(len),
+        indicatif::ProgressDrawTarget::stderr_with_hz(10),
+    );
     if let Ok(style) =
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} elapsed, ETA {eta}")
     {
@@ -371,8 +450,10 @@ fn merge(inputs: &[PathBuf], output: &Path, expect: Option<usize>) -> Result<()>
     if expect.is_none() && missing > 0 {
         let first_gap = rows.iter().enumerate().find(|(k, (i, _))| k != i).map_or(0, |(k, _)| k);
         eprintln!(
-            "warning: {missing} runs below the largest index are missing (the first is run {first_gap}): \
-             is a shard missing? (--expect N makes this an error)"
+            "warning: {} below the largest index {} missing (the first is run {first_gap}): \
+             is a shard missing? (--expect N makes this an error)",
+            vdyn::suggest::count(missing, "run"),
+            if missing == 1 { "is" } else { "are" }
         );
     }
     let runs = rows.len();
@@ -386,10 +467,33 @@ fn merge(inputs: &[PathBuf], output: &Path, expect: Option<usize>) -> Result<()>
     }
     crate::outfile::write_path("--output", output, &text)?;
     eprintln!(
-        "vdyn sweep merge: {runs} runs from {} file{} written to {}",
-        inputs.len(),
-        if inputs.len() == 1 { "" } else { "s" },
+        "vdyn sweep merge: {} from {} written to {}",
+        vdyn::suggest::count(runs, "run"),
+        vdyn::suggest::count(inputs.len(), "file"),
         output.display()
     );
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_progress_bar_is_redrawn_at_most_ten_times_a_second() {
+        let throttle = Throttle::new(Throttle::PROGRESS);
+        // 10 000 runs finishing 1 ms apart over 10 s: a redraw at 0, then one per 100 ms.
+        let draws: Vec<u64> = (0..10_000u64).filter(|&i| throttle.due(Duration::from_millis(i))).collect();
+        assert_eq!(draws.len(), 100, "{draws:?}");
+        assert!(draws.iter().enumerate().all(|(k, &i)| i == 100 * k as u64), "{draws:?}");
+        // Runs slower than the interval each redraw.
+        let slow = Throttle::new(Throttle::PROGRESS);
+        assert!((0..20u64).all(|i| slow.due(Duration::from_millis(250 * i))));
+        // A clock that stands still (or runs back) never redraws twice.
+        let still = Throttle::new(Throttle::PROGRESS);
+        assert!(still.due(Duration::from_secs(5)));
+        assert!(!still.due(Duration::from_secs(5)));
+        assert!(!still.due(Duration::from_secs(4)));
+        assert!(still.due(Duration::from_millis(5100)));
+    }
 }

@@ -42,7 +42,8 @@ def test_a_scenario_file_runs_as_the_cli_runs_it_bit_for_bit(scenario, run_cli, 
     assert run.columns == columns
     assert list(run.units) == columns and list(run.units.values()) == meta["units"]
     assert len(run) == rows.shape[0]
-    assert np.array_equal(run.t, rows[:, 0])
+    # t is written with the digits of the step (0.3, not 0.30000000000000004): within 1e-9 of a step.
+    assert np.allclose(run.t, rows[:, 0], rtol=0, atol=1e-9 * meta["step_s"])
     model = next(m for m in vdyn.models() if m["name"] == meta["model"])
     names = [s["name"] for s in model["states"]]
     assert columns[1 : 1 + len(names)] == names
@@ -130,7 +131,7 @@ def test_a_bad_key_is_a_scenario_error_naming_it(tmp_path):
         vdyn.simulate(vehicle="bmw-320i", model="st", duration="1 s", initial={"v": "60 kg"})
     with pytest.raises(vdyn.VehicleError, match="unknown vehicle preset `bmw-330i`"):
         vdyn.simulate(vehicle="bmw-330i", model="st", duration="1 s")
-    with pytest.raises(vdyn.ModelError, match=r"model `st`: expects 2 inputs \(steer_rate, accel\), got 3"):
+    with pytest.raises(vdyn.ScenarioError, match=r"`inputs`: model `st`: expects 2 inputs \(steer_rate, accel\), got 3"):
         vdyn.simulate(vehicle="bmw-320i", model="st", duration="1 s", inputs=[0, 0, 0])
     with pytest.raises(vdyn.ScenarioError, match="`step`.*10 million steps"):
         vdyn.simulate(vehicle="bmw-320i", model="st", duration="1000 s", integrator={"step": 1e-12})

@@ -227,9 +227,20 @@ fn resolve_panels(run: &Run, options: &PlotOptions) -> Result<Vec<Panel>, VizErr
         let index = match run.index(name) {
             Some(i) => i,
             None => {
-                let (role, names) = aliases(name).unwrap_or(("requested column", &[]));
-                let tried: Vec<&str> = if names.is_empty() { vec![name] } else { names.to_vec() };
-                let (found, _) = run.find(role, &tried)?;
+                let Some((role, names)) = aliases(name) else {
+                    let known: Vec<&str> = run.names.iter().map(String::as_str).chain(["path"]).collect();
+                    let hint = vdyn::suggest::did_you_mean(name, known.iter().copied())
+                        .map_or_else(String::new, |best| format!(", did you mean `{best}`?"));
+                    return Err(VizError::Option {
+                        option: "--columns",
+                        message: format!(
+                            "`{name}` is not a column of {}{hint} (columns: {}; or `path`)",
+                            run.origin,
+                            run.names.join(", ")
+                        ),
+                    });
+                };
+                let (found, _) = run.find(role, names)?;
                 run.index(found).unwrap_or_default()
             }
         };
@@ -349,15 +360,15 @@ fn tick_step(lo: f64, hi: f64, max: usize) -> (f64, usize) {
 /// How an axis's ticks are labelled: at most `max` ticks `step` apart, with `decimals`
 /// decimals, in scientific notation for very large or very small magnitudes.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Ticks {
-    max: usize,
+pub(crate) struct Ticks {
+    pub(crate) max: usize,
     step: f64,
     decimals: usize,
     scientific: bool,
 }
 
 impl Ticks {
-    fn new(lo: f64, hi: f64, max: usize) -> Ticks {
+    pub(crate) fn new(lo: f64, hi: f64, max: usize) -> Ticks {
         let (step, decimals) = tick_step(lo, hi, max);
         let magnitude = lo.abs().max(hi.abs());
         let scientific = magnitude >= 1e6 || (magnitude > 0.0 && magnitude < 1e-3);
@@ -371,7 +382,7 @@ impl Ticks {
     }
 
     /// A tick's label, never `-0`.
-    fn label(&self, v: f64) -> String {
+    pub(crate) fn label(&self, v: f64) -> String {
         if v.abs() < 1e-9 * self.step {
             return if self.scientific { "0".to_string() } else { format!("{:.*}", self.decimals, 0.0) };
         }
@@ -379,11 +390,19 @@ impl Ticks {
     }
 
     /// The labels of the ticks on `lo..hi`.
-    fn labels(&self, lo: f64, hi: f64) -> Vec<String> {
+    pub(crate) fn labels(&self, lo: f64, hi: f64) -> Vec<String> {
         let first = (lo / self.step).ceil() as i64;
         let last = (hi / self.step).floor() as i64;
         (first..=last).map(|i| self.label(i as f64 * self.step)).collect()
     }
+}
+
+/// The right margin [px] that leaves room for half of the widest of `labels` (plotters size
+/// `size`), the last of which is centred on the axis's end; at least `min`.
+pub(crate) fn end_margin(labels: &[String], size: u32, min: u32) -> u32 {
+    let em = f64::from(size) / crate::typeset::SIZE_PER_EM;
+    let widest = labels.iter().map(|l| crate::typeset::text_width(em, l)).fold(0.0, f64::max);
+    ((widest / 2.0).ceil() as u32 + 4).max(min)
 }
 
 /// The labels of the ticks on `lo..hi` (at most `max`).
@@ -403,6 +422,14 @@ fn fitting_ticks<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, lo: f64, hi:
         }
     }
     ticks
+}
+
+/// Ticks for a vertical axis `length` px long: at most `max` (and at least 3), and no more than
+/// leave each label about 1.8 times its height, so that the labels of a short panel do not run
+/// into each other.
+fn vertical_ticks(lo: f64, hi: f64, length: f64, max: usize) -> Ticks {
+    let room = (length / (1.8 * f64::from(TICK_FONT))).floor().max(0.0) as usize;
+    Ticks::new(lo, hi, room.clamp(3, max))
 }
 
 /// The width of the widest text [px].
@@ -561,9 +588,11 @@ where
         let right_margin = (widest(&left, &t_ticks.labels(tmin, tmax), TICK_FONT) / 2 + 4).max(8);
         for (i, ((display, name, values), cell)) in shown.iter().zip(cells.iter()).enumerate() {
             let (lo, hi) = ranges[i];
-            let y_ticks = Ticks::new(lo, hi, 5);
             // The bottom panel of each column carries the time axis's description.
             let bottom = i + cols >= shown.len();
+            let plot_h = f64::from(cell.dim_in_pixel().1) - 12.0 - if bottom { 46.0 } else { 22.0 };
+            let y_ticks = vertical_ticks(lo, hi, plot_h, 5);
+            let y_desc = format!("{} [{}]", display.label, display.unit);
             let mut chart = ChartBuilder::on(cell)
                 .margin_top(10)
                 .margin_bottom(2)
@@ -576,13 +605,13 @@ where
             let y_fmt = |v: &f64| y_ticks.label(*v);
             let x_fmt = |v: &f64| t_ticks.label(*v);
             let mut mesh = chart.configure_mesh();
-            mesh.y_desc(format!("{} [{}]", display.label, display.unit))
+            mesh.y_desc(y_desc.as_str())
                 .label_style(("sans-serif", TICK_FONT))
                 .axis_desc_style(("sans-serif", DESC_FONT))
                 .light_line_style(RGBColor(240, 240, 240))
                 .max_light_lines(2)
                 .x_labels(t_ticks.max)
-                .y_labels(5)
+                .y_labels(y_ticks.max)
                 .x_label_formatter(&x_fmt)
                 .y_label_formatter(&y_fmt);
             if bottom {
@@ -649,7 +678,7 @@ where
         }
         let x_ticks =
             fitting_ticks(&body, x0, x1, pw as f64 - f64::from(y_area) - f64::from(right_margin) - 4.0);
-        let y_ticks = Ticks::new(y0, y1, 8);
+        let y_ticks = vertical_ticks(y0, y1, f64::from(ph) - f64::from(x_area) - 12.0, 8);
         let mut chart = ChartBuilder::on(&body)
             .margin_top(10)
             .margin_bottom(2)
@@ -670,7 +699,7 @@ where
             .light_line_style(RGBColor(240, 240, 240))
             .max_light_lines(2)
             .x_labels(x_ticks.max)
-            .y_labels(8)
+            .y_labels(y_ticks.max)
             .x_label_formatter(&x_fmt)
             .y_label_formatter(&y_fmt)
             .draw()
@@ -720,6 +749,35 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_unknown_column_is_named_with_the_nearest() {
+        let csv = "t,speed,yaw_rate\n0,1,0\n1,2,0.1\n";
+        let run = Run::from_csv(csv, "r.csv").unwrap();
+        let opts = PlotOptions { columns: vec!["speeed".into()], ..Default::default() };
+        let e = render_plot(&run, None, &opts, ImageFormat::Svg).unwrap_err().to_string();
+        assert!(e.starts_with("--columns: `speeed` is not a column of r.csv, did you mean `speed`?"), "{e}");
+        assert!(e.contains("(columns: t, speed, yaw_rate; or `path`)"), "{e}");
+    }
+
+    #[test]
+    fn the_labels_of_a_short_vertical_axis_keep_apart() {
+        // The labels' centres are at least a line of text apart (DejaVu Sans: ascent − descent
+        // = 1.164 em, the em being 14 / 1.24 px), so they never overlap, on any axis of 60 px or
+        // more, whatever the range.
+        let em = f64::from(TICK_FONT) / crate::typeset::SIZE_PER_EM;
+        for (lo, hi) in [(-4.9, 10.3), (15.0, 18.2), (-9.0, 9.0), (0.0, 6800.0)] {
+            for length in (60..=600).step_by(10) {
+                let length = f64::from(length);
+                let ticks = vertical_ticks(lo, hi, length, 8);
+                let n = ticks.labels(lo, hi).len();
+                assert!(n >= 2, "{lo}..{hi} on {length} px: {n} labels");
+                let spacing = ticks.step / (hi - lo) * length;
+                assert!(spacing >= 1.164 * em, "{lo}..{hi} on {length} px: labels {spacing} px apart");
+            }
+            assert_eq!(vertical_ticks(lo, hi, 2000.0, 8), Ticks::new(lo, hi, 8), "a tall axis keeps its 8");
+        }
+    }
 
     #[test]
     fn envelope_keeps_peaks_and_ends() {

@@ -421,9 +421,39 @@ pub struct SweepFile {
     pub seed: Option<u64>,
     /// The variations.
     pub vary: Vec<VarySpec>,
+    /// The line and column (1-based) of each `[[vary]]` table's `name` value, in file order
+    /// ([`SweepFile::load`]).
+    #[serde(skip)]
+    name_positions: Vec<Option<(usize, usize)>>,
+}
+
+/// The line and column of the `name` value of each `[[vary]]` table of a sweep file's text.
+fn vary_name_positions(text: &str) -> Vec<Option<(usize, usize)>> {
+    let Ok(root) = toml::de::DeTable::parse(text) else { return Vec::new() };
+    let Some((_, vary)) = root.get_ref().iter().find(|(k, _)| k.get_ref() == "vary") else {
+        return Vec::new();
+    };
+    let toml::de::DeValue::Array(tables) = vary.get_ref() else { return Vec::new() };
+    tables
+        .iter()
+        .map(|t| match t.get_ref() {
+            toml::de::DeValue::Table(table) => table
+                .iter()
+                .find(|(k, _)| k.get_ref() == "name")
+                .map(|(_, v)| crate::suggest::line_column(text, v.span().start)),
+            _ => None,
+        })
+        .collect()
 }
 
 impl SweepFile {
+    /// The line and column of the `name = "..."` of the first `[[vary]]` table that varies
+    /// `name`, for errors about that variation.
+    pub fn vary_position(&self, name: &str) -> Option<(usize, usize)> {
+        let i = self.vary.iter().position(|v| v.name == name)?;
+        self.name_positions.get(i).copied().flatten()
+    }
+
     /// Reads a sweep file; its `scenario` is resolved against the file's directory.
     ///
     /// # Errors
@@ -439,6 +469,7 @@ impl SweepFile {
             origin,
         })?;
         file.scenario = path.parent().unwrap_or(Path::new(".")).join(&file.scenario);
+        file.name_positions = vary_name_positions(&text);
         Ok(file)
     }
 }
@@ -744,28 +775,31 @@ impl SweepResult {
     }
 
     /// The summary CSV: the header, then one line per member. A failed run keeps its row, with
-    /// `error: ...` as its status and the other fields empty.
+    /// `error: ...` as its status and the other fields empty. Numbers are written as in the run
+    /// file ([`crate::sim::run_file::format_value`]): shortest round-trip digits, `1e-14` rather
+    /// than fourteen zeros, never `-0`.
     pub fn to_csv(&self) -> String {
+        let num = crate::sim::run_file::format_value;
         let mut text = self.columns.join(",") + "\n";
         for m in &self.members {
             let mut row: Vec<String> = vec![m.index.to_string()];
-            row.extend(m.values.iter().map(|v| format!("{v}")));
+            row.extend(m.values.iter().map(|v| num(*v)));
             match &m.outcome {
                 Ok(run) => {
                     row.push(run.note.as_deref().map_or_else(|| "ok".to_string(), csv_field));
                     for j in 0..self.states {
                         let v = run.final_state.as_ref().and_then(|x| x.get(j));
-                        row.push(v.map_or_else(String::new, |v| format!("{v}")));
+                        row.push(v.map_or_else(String::new, |v| num(*v)));
                     }
                     let s = &run.summary;
-                    let opt = |v: Option<f64>| v.map_or_else(String::new, |x| format!("{x}"));
+                    let opt = |v: Option<f64>| v.map_or_else(String::new, num);
                     row.extend([
-                        format!("{}", s.end_time_s),
+                        num(s.end_time_s),
                         s.stop_reason.to_string(),
-                        format!("{}", s.peak_lat_accel_mps2),
-                        format!("{}", s.peak_yaw_rate_radps),
-                        format!("{}", s.final_speed_mps),
-                        format!("{}", s.distance_m),
+                        num(s.peak_lat_accel_mps2),
+                        num(s.peak_yaw_rate_radps),
+                        num(s.final_speed_mps),
+                        num(s.distance_m),
                         s.cones_hit.to_string(),
                         opt(s.max_path_error_m),
                         opt(s.rms_path_error_m),
