@@ -434,11 +434,33 @@ impl SweepFile {
         let origin = path.display().to_string();
         let text = std::fs::read_to_string(path)
             .map_err(|e| SweepError::Io { origin: origin.clone(), message: e.to_string() })?;
-        let mut file: SweepFile = toml::from_str(&text).map_err(|e| SweepError::Parse {
-            message: crate::suggest::describe_toml_error(&origin, &text, &e),
-            origin,
+        SweepFile::from_toml(&text, &origin, path.parent().unwrap_or(Path::new(".")))
+    }
+
+    /// Parses sweep-file text; `origin` names it in errors and a relative `scenario` path is
+    /// resolved against `base` (the folder a file of this text would be in).
+    ///
+    /// # Errors
+    ///
+    /// [`SweepError::Parse`] with `origin:line:column` for syntax, unknown keys and wrong types.
+    ///
+    /// ```
+    /// use std::path::Path;
+    /// use vdyn::sweep::SweepFile;
+    /// let text = "scenario = \"step.toml\"\nruns = 3\n[[vary]]\nname = \"init.v\"\nlo = \"10 m/s\"\nhi = \"20 m/s\"\n";
+    /// let file = SweepFile::from_toml(text, "inline", Path::new("examples"))?;
+    /// assert_eq!(file.scenario, Path::new("examples").join("step.toml"));
+    /// assert_eq!((file.runs, file.vary.len()), (Some(3), 1));
+    /// let e = SweepFile::from_toml("scenario = \"a.toml\"\nvary = []\nrun = 3\n", "inline", Path::new("."));
+    /// assert!(e.unwrap_err().to_string().starts_with("inline:3:1: unknown key `run`"));
+    /// # Ok::<(), vdyn::sweep::SweepError>(())
+    /// ```
+    pub fn from_toml(text: &str, origin: &str, base: &Path) -> Result<SweepFile, SweepError> {
+        let mut file: SweepFile = toml::from_str(text).map_err(|e| SweepError::Parse {
+            message: crate::suggest::describe_toml_error(origin, text, &e),
+            origin: origin.to_string(),
         })?;
-        file.scenario = path.parent().unwrap_or(Path::new(".")).join(&file.scenario);
+        file.scenario = base.join(&file.scenario);
         Ok(file)
     }
 }
@@ -456,6 +478,8 @@ pub struct Sweep {
     info: &'static ModelInfo,
     gravity: f64,
     plan: SweepPlan,
+    /// The dimension of each variation's values, where known.
+    dims: Vec<Option<Dimension>>,
 }
 
 impl Sweep {
@@ -495,9 +519,16 @@ impl Sweep {
             info,
             gravity: units.gravity,
             plan: SweepPlan { variations: Vec::new(), sampling, runs, seed },
+            dims: Vec::new(),
         };
-        let variations = vary.iter().map(|v| sweep.variation(v, units)).collect::<Result<Vec<_>, _>>()?;
+        let (variations, dims): (Vec<_>, Vec<_>) = vary
+            .iter()
+            .map(|v| sweep.variation(v, units))
+            .collect::<Result<Vec<_>, _>>()?
+            .into_iter()
+            .unzip();
         sweep.plan = SweepPlan::new(variations, sampling, runs, seed)?;
+        sweep.dims = dims;
         Ok(sweep)
     }
 
@@ -511,8 +542,13 @@ impl Sweep {
         &self.vehicle
     }
 
-    /// Resolves one variation's target and reads its bounds in the target's unit.
-    fn variation(&self, spec: &VarySpec, units: &UnitContext) -> Result<Variation, SweepError> {
+    /// Resolves one variation's target and reads its bounds in the target's unit; with the
+    /// dimension of its values where known (a vehicle key's from its bounds' unit).
+    fn variation(
+        &self,
+        spec: &VarySpec,
+        units: &UnitContext,
+    ) -> Result<(Variation, Option<Dimension>), SweepError> {
         let name = spec.name.as_str();
         let fail = |message: String| SweepError::Variation { name: name.to_string(), message };
         let bound = |text: &str, dim: Option<Dimension>| {
@@ -565,9 +601,14 @@ impl Sweep {
             Target::Vehicle(key) => {
                 // The vehicle file's own field checks the dimension of a bound written with a
                 // unit; a bare number is SI and is checked when it is set.
+                let mut written = None;
                 for text in [&spec.lo, &spec.hi] {
-                    let has_unit = parse_any(text, units).is_ok_and(|(_, d)| d != Dimension::Dimensionless);
-                    if has_unit {
+                    let unit = parse_any(text, units)
+                        .ok()
+                        .map(|(_, d)| d)
+                        .filter(|d| *d != Dimension::Dimensionless);
+                    written = written.or(unit);
+                    if unit.is_some() {
                         self.vehicle
                             .with_parameter_text(key, text, units)
                             .map_err(|e| fail(e.to_string()))?;
@@ -576,11 +617,12 @@ impl Sweep {
                         self.vehicle.with_parameter(key, v).map_err(|e| fail(e.to_string()))?;
                     }
                 }
-                None
+                let (lo, hi) = (bound(&spec.lo, None)?, bound(&spec.hi, None)?);
+                return Ok((Variation { name: name.to_string(), target, lo, hi }, written));
             }
         };
         let (lo, hi) = (bound(&spec.lo, dim)?, bound(&spec.hi, dim)?);
-        Ok(Variation { name: name.to_string(), target, lo, hi })
+        Ok((Variation { name: name.to_string(), target, lo, hi }, dim))
     }
 
     /// The summary's column names: `run`, the variations, `status`, `final.<state>` for each of
@@ -592,6 +634,36 @@ impl Sweep {
         cols.extend(self.info.states.iter().map(|s| format!("final.{}", s.name)));
         cols.extend(METRICS.iter().map(|m| m.to_string()));
         cols
+    }
+
+    /// The SI unit of each column of [`Sweep::columns`] (`"1"` for a dimensionless number, `""`
+    /// for the run index, the status, the stop reason and the counts). A vehicle parameter varied
+    /// between bare numbers has `None`: its values are in the key's SI unit, which the sweep does
+    /// not know; written with units (`"1000 kg"`), the unit is theirs.
+    ///
+    /// ```
+    /// use vdyn::sim::{Scenario, job::prepare};
+    /// use vdyn::sweep::{Sampling, Sweep, VarySpec};
+    /// use vdyn::UnitContext;
+    /// let text = "vehicle = \"bmw-320i\"\nmodel = \"ks\"\nduration = \"1 s\"\ninputs = [0.0, 0.0]\n";
+    /// let scenario = Scenario::from_toml(text, "inline", &UnitContext::default())?;
+    /// let vehicle = scenario.load_vehicle()?;
+    /// let prepared = prepare(&scenario, &vehicle, "inline")?;
+    /// let vary = [VarySpec::parse("init.v=10m/s..20m/s")?, VarySpec::parse("vehicle.mass=1t..2t")?];
+    /// let sweep = Sweep::new(vehicle, prepared, &vary, Sampling::Grid, 2, 1, &UnitContext::default())?;
+    /// let units = sweep.column_units();
+    /// assert_eq!(units.len(), sweep.columns().len());
+    /// assert_eq!(&units[..4], &[Some(""), Some("m/s"), Some("kg"), Some("")]);
+    /// assert_eq!(units.last(), Some(&Some("")));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn column_units(&self) -> Vec<Option<&'static str>> {
+        let mut units: Vec<Option<&'static str>> = vec![Some("")];
+        units.extend(self.dims.iter().map(|d| d.map(Dimension::si_unit)));
+        units.push(Some(""));
+        units.extend(self.info.states.iter().map(|s| Some(s.unit)));
+        units.extend(METRIC_UNITS.iter().map(|u| Some(*u)));
+        units
     }
 
     /// Runs member `index` (0-based) of the sweep: applies its values to the base run (a varied
@@ -663,6 +735,9 @@ pub const METRICS: [&str; 10] = [
     "rms_path_error_m",
     "steps",
 ];
+
+/// The SI unit of each of [`METRICS`] (`""` for the stop reason and the counts).
+pub const METRIC_UNITS: [&str; 10] = ["s", "", "m/s^2", "rad/s", "m/s", "m", "", "m", "m", ""];
 
 /// Settings of [`run`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
