@@ -3,7 +3,8 @@
 //! The binding parses Python values, calls the `vdyn` library and converts the results; the
 //! physics, the batch loop and every check live in the library. Its (private) modules:
 //! `commonroad` (the drop-in for `commonroad-vehicle-models`), `vehicle` (`vdyn.Vehicle`),
-//! `batch` (`vdyn.Batch`), `sim` (`vdyn.simulate`, `vdyn.Run`), `statics` (`vdyn.loads`,
+//! `batch` (`vdyn.Batch`), `sim` (`vdyn.simulate`, `vdyn.Run`, `vdyn.Scenario`), `sweep`
+//! (`vdyn.sweep`), `statics` (`vdyn.loads`,
 //! `vdyn.limits`, `vdyn.wheel`), `frames` (`vdyn.transform`), `kinematics`
 //! (`vdyn.kinematics`), `convert` (vectors with units, numpy arrays), `errors`.
 
@@ -17,6 +18,7 @@ mod frames;
 mod kinematics;
 mod sim;
 mod statics;
+mod sweep;
 mod vehicle;
 
 use convert::{array1, vector_with_units};
@@ -155,6 +157,8 @@ fn _vdyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(quantity, m)?)?;
     m.add_class::<sim::PyRun>()?;
     m.add_function(wrap_pyfunction!(sim::simulate, m)?)?;
+    m.add_class::<sim::PyScenario>()?;
+    m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(statics::loads, m)?)?;
     m.add_function(wrap_pyfunction!(statics::limits, m)?)?;
     m.add_function(wrap_pyfunction!(statics::wheel, m)?)?;

@@ -12,9 +12,6 @@ use vdyn::Vehicle;
 use vdyn::sim::job::{self, JobError};
 use vdyn::sim::{Recorded, Scenario, SimError, Solver};
 
-/// The origin that names the keyword form in error messages.
-const KEYWORDS: &str = "simulate keywords";
-
 /// A recorded run: the time grid, the model's states, the inputs and the derived outputs, as
 /// `vdyn simulate` writes them.
 ///
@@ -178,16 +175,16 @@ impl PyRun {
 }
 
 /// A message from the keyword form's TOML text without its `line:column`, which refer to text
-/// the caller never saw.
-fn without_position(message: &str) -> String {
-    let Some(rest) = message.strip_prefix(&format!("{KEYWORDS}:")) else { return message.to_string() };
+/// the caller never saw; `prefix` is the keyword form's origin.
+fn without_position(message: &str, prefix: &str) -> String {
+    let Some(rest) = message.strip_prefix(&format!("{prefix}:")) else { return message.to_string() };
     let mut parts = rest.splitn(3, ':');
     match (parts.next(), parts.next(), parts.next()) {
         (Some(l), Some(c), Some(tail))
             if l.trim().chars().all(|ch| ch.is_ascii_digit())
                 && c.trim().chars().all(|ch| ch.is_ascii_digit()) =>
         {
-            format!("{KEYWORDS}:{tail}")
+            format!("{prefix}:{tail}")
         }
         _ => message.to_string(),
     }
@@ -216,7 +213,7 @@ fn scenario_vehicle(scenario: &Scenario, dir: &Path, origin: &str) -> PyResult<V
     })
 }
 
-fn from_job(e: JobError) -> PyErr {
+pub(crate) fn from_job(e: JobError) -> PyErr {
     match e {
         JobError::Scenario(s) => errors::new(errors::Kind::Scenario, s.to_string()),
         JobError::Model(m) => errors::from_model(m),
@@ -228,15 +225,252 @@ fn from_job(e: JobError) -> PyErr {
     }
 }
 
+fn scenario_error(e: impl std::fmt::Display) -> PyErr {
+    errors::new(errors::Kind::Scenario, e.to_string())
+}
+
+/// A scenario: a scenario file's keys, parsed and checked by the library ([`Scenario`]), with
+/// the keys kept as TOML so that keyword arguments can be merged over them, and a `vdyn.Vehicle`
+/// given in place of the `vehicle` key.
+///
+/// `Scenario.load(path)` reads a scenario file (see examples/scenarios/),
+/// `Scenario.from_toml(text, base=None)` parses its text, and `Scenario(source=None, /, **keys)`
+/// takes what `vdyn.simulate` takes: a path, a dict of scenario keys or a `Scenario`, with keyword
+/// arguments merged over it (`vehicle`, `model`, `duration`, `initial`, `steering`, ...;
+/// quantities as SI numbers or strings with units). A relative vehicle path is relative to the
+/// file's folder (`load`), to `base` (`from_toml`), or to the working directory (keywords).
+/// `vdyn.simulate(scenario)` runs it; `vdyn.sweep({"scenario": scenario, ...})` varies it.
+#[pyclass(module = "vdyn", name = "Scenario", frozen)]
+#[derive(Clone)]
+pub struct PyScenario {
+    inner: Scenario,
+    table: toml::Table,
+    vehicle: Option<Vehicle>,
+    origin: String,
+    dir: PathBuf,
+    /// Whether the keys came from a file or text whose name keyword errors then give.
+    named: bool,
+}
+
+impl PyScenario {
+    /// The scenario's vehicle: the `vdyn.Vehicle` given, or the preset or file it names.
+    pub(crate) fn load_vehicle(&self) -> PyResult<Vehicle> {
+        match &self.vehicle {
+            Some(v) => Ok(v.clone()),
+            None => scenario_vehicle(&self.inner, &self.dir, &self.origin),
+        }
+    }
+
+    /// The scenario, its vehicle and the library's prepared run (`vdyn::sim::job::prepare`).
+    pub(crate) fn prepare(&self) -> PyResult<(Vehicle, job::Prepared)> {
+        let vehicle = self.load_vehicle()?;
+        let p = job::prepare(&self.inner, &vehicle, &self.origin).map_err(from_job)?;
+        Ok((vehicle, p))
+    }
+
+    fn from_file(path: &Path, units: &vdyn::UnitContext) -> PyResult<PyScenario> {
+        let inner = Scenario::load(path, units).map_err(scenario_error)?;
+        // The keys as TOML too, for keyword arguments merged over them (the library read the
+        // file and checked it above).
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            errors::new(errors::Kind::Scenario, format!("cannot read scenario `{}`: {e}", path.display()))
+        })?;
+        let table = toml::from_str(&text).map_err(|e| scenario_error(format!("{}: {e}", path.display())))?;
+        Ok(PyScenario {
+            origin: inner.origin().to_string(),
+            inner,
+            table,
+            vehicle: None,
+            dir: path.parent().unwrap_or(Path::new(".")).to_path_buf(),
+            named: true,
+        })
+    }
+
+    /// What `vdyn.simulate` and `vdyn.Scenario` take: a path, a dict of keys or a `Scenario`,
+    /// with keyword arguments merged over it; `prefix` names the keywords in errors.
+    pub(crate) fn resolve(
+        py: Python<'_>,
+        source: Option<&Bound<'_, PyAny>>,
+        keys: Option<&Bound<'_, PyDict>>,
+        prefix: &str,
+    ) -> PyResult<PyScenario> {
+        let keys = keys.filter(|k| !k.is_empty());
+        let base = match source {
+            None => None,
+            Some(s) if s.is_instance_of::<PyScenario>() => Some(s.cast::<PyScenario>()?.get().clone()),
+            Some(s) if s.is_instance_of::<PyDict>() => {
+                let merged = s.cast::<PyDict>()?.copy()?;
+                if let Some(k) = keys {
+                    merged.update(k.as_mapping())?;
+                }
+                return with_keys(None, &merged, prefix);
+            }
+            Some(s) => {
+                let path: PathBuf = s.extract().map_err(|_| {
+                    let shown = s.repr().map_or_else(|_| "?".to_string(), |r| r.to_string());
+                    scenario_error(format!(
+                        "scenario: {shown} is not a path to a scenario file, a dict of scenario keys or a \
+                         vdyn.Scenario"
+                    ))
+                })?;
+                Some(PyScenario::from_file(&path, &vdyn::UnitContext::default())?)
+            }
+        };
+        match (base, keys) {
+            (Some(b), None) => Ok(b),
+            (b, Some(k)) => with_keys(b.as_ref(), k, prefix),
+            (None, None) => with_keys(None, &PyDict::new(py), prefix),
+        }
+    }
+}
+
+/// `keys` (a dict, its `vehicle` possibly a `vdyn.Vehicle`) merged over the keys of `base` (if
+/// any) and parsed by the library; `prefix` names the keywords in errors (`simulate keywords`).
+fn with_keys(base: Option<&PyScenario>, keys: &Bound<'_, PyDict>, prefix: &str) -> PyResult<PyScenario> {
+    let keys = keys.copy()?;
+    let mut vehicle = base.and_then(|b| b.vehicle.clone());
+    if let Some(v) = keys.get_item("vehicle")? {
+        match v.cast::<PyVehicle>() {
+            Ok(v) => {
+                vehicle = Some(v.get().inner.clone());
+                keys.set_item("vehicle", v.get().inner.name.clone())?;
+            }
+            Err(_) => vehicle = None,
+        }
+    }
+    let mut table = base.map(|b| b.table.clone()).unwrap_or_default();
+    if let toml::Value::Table(t) = vehicle::from_python(keys.as_any(), "", prefix, errors::Kind::Scenario)? {
+        merge(&mut table, t);
+    }
+    let missing: Vec<String> = ["vehicle", "model", "duration"]
+        .into_iter()
+        .filter(|k| !table.contains_key(*k))
+        .map(|k| format!("`{k}`"))
+        .collect();
+    if !missing.is_empty() {
+        return Err(scenario_error(format!(
+            "{prefix}: missing {} (give a scenario file, or the keys vehicle=, model=, duration=, ...)",
+            missing.join(", ")
+        )));
+    }
+    let text = toml::to_string(&table).map_err(|e| scenario_error(format!("{prefix}: {e}")))?;
+    let origin = match base {
+        Some(b) if b.named => format!("{} with {prefix}", b.origin),
+        _ => prefix.to_string(),
+    };
+    let dir = base.map_or_else(|| PathBuf::from("."), |b| b.dir.clone());
+    let inner = Scenario::from_toml(&text, &origin, &vdyn::UnitContext::default())
+        .map_err(|e| scenario_error(without_position(&e.to_string(), &origin)))?
+        .with_base(&dir);
+    Ok(PyScenario { inner, table, vehicle, origin, dir, named: base.is_some_and(|b| b.named) })
+}
+
+/// The origin of `Scenario(**keys)` in error messages.
+const SCENARIO_KEYWORDS: &str = "Scenario keywords";
+
+#[pymethods]
+impl PyScenario {
+    #[new]
+    #[pyo3(signature = (source = None, /, **keys))]
+    fn new(
+        py: Python<'_>,
+        source: Option<&Bound<'_, PyAny>>,
+        keys: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<PyScenario> {
+        PyScenario::resolve(py, source, keys, SCENARIO_KEYWORDS)
+    }
+
+    /// Reads and checks a scenario file (`Scenario.load("examples/scenarios/step-steer.toml")`);
+    /// a relative vehicle path in it is relative to the file's folder. A `ScenarioError` names
+    /// the file, line and column of a syntax error, an unknown key (with the nearest known key)
+    /// or a wrong type.
+    #[staticmethod]
+    fn load(path: PathBuf) -> PyResult<PyScenario> {
+        PyScenario::from_file(&path, &vdyn::UnitContext::default())
+    }
+
+    /// Parses scenario text (a scenario file's TOML). A relative vehicle path in it is relative
+    /// to `base` (a folder) when given, else to the working directory. Errors name the text as
+    /// `scenario text` with its line and column.
+    #[staticmethod]
+    #[pyo3(signature = (text, base = None))]
+    fn from_toml(text: &str, base: Option<PathBuf>) -> PyResult<PyScenario> {
+        const ORIGIN: &str = "scenario text";
+        let units = vdyn::UnitContext::default();
+        let dir = base.unwrap_or_else(|| PathBuf::from("."));
+        let inner = Scenario::from_toml(text, ORIGIN, &units).map_err(scenario_error)?.with_base(&dir);
+        let table = toml::from_str(text).map_err(|e| scenario_error(format!("{ORIGIN}: {e}")))?;
+        Ok(PyScenario { inner, table, vehicle: None, origin: ORIGIN.to_string(), dir, named: true })
+    }
+
+    /// A new scenario with `keys` merged over this one's (tables key by key, other values
+    /// replaced): `s.replace(duration="2 s", initial={"v": "80km/h"})`.
+    #[pyo3(signature = (**keys))]
+    fn replace(&self, keys: Option<&Bound<'_, PyDict>>) -> PyResult<PyScenario> {
+        match keys {
+            Some(k) if !k.is_empty() => with_keys(Some(self), k, SCENARIO_KEYWORDS),
+            _ => Ok(self.clone()),
+        }
+    }
+
+    /// The model's name (`"st"`; `vdyn.models()` lists them).
+    #[getter]
+    fn model(&self) -> &str {
+        &self.inner.model
+    }
+
+    /// The vehicle: the `vdyn.Vehicle` given, or the preset or vehicle file the scenario names
+    /// (loaded, with its path resolved as `vdyn simulate` resolves it).
+    #[getter]
+    fn vehicle(&self) -> PyResult<PyVehicle> {
+        Ok(PyVehicle { inner: self.load_vehicle()? })
+    }
+
+    /// The scenario's free-text description (`""` when it has none).
+    #[getter]
+    fn description(&self) -> &str {
+        &self.inner.description
+    }
+
+    /// What errors name the scenario by: its file, `scenario text`, or the keywords.
+    #[getter]
+    fn origin(&self) -> &str {
+        &self.origin
+    }
+
+    /// The scenario's keys as a dict, as written (quantities as given: numbers in SI or strings
+    /// with units).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        vehicle::to_python(py, &toml::Value::Table(self.table.clone()))
+    }
+
+    /// The scenario's keys as scenario-file TOML (`Scenario.from_toml` reads it back).
+    fn to_toml(&self) -> PyResult<String> {
+        toml::to_string(&self.table).map_err(|e| scenario_error(format!("{}: {e}", self.origin)))
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "<vdyn.Scenario model={:?} vehicle={:?} origin={:?}>",
+            self.inner.model,
+            self.vehicle.as_ref().map_or(self.inner.vehicle.as_str(), |v| v.name.as_str()),
+            self.origin
+        )
+    }
+}
+
+/// The origin that names the keyword form in error messages.
+const KEYWORDS: &str = "simulate keywords";
+
 /// Runs a scenario with vdyn's simulation engine and returns the recorded run.
 ///
-/// `scenario` is a scenario file (a path; see examples/scenarios/), a dict with a scenario's
-/// keys, or omitted; keyword arguments are scenario keys too (`vehicle`, `model`, `duration`,
-/// `initial`, `steering`, `longitudinal`, `integrator`, `record`, `stop`, `driver`, `course`,
-/// `inputs`, ...; tables as dicts), merged over the file's keys. Quantities are SI numbers or
-/// strings with units (`"60km/h"`, `"2deg"`, `"4 s"`). `vehicle` may also be a `vdyn.Vehicle`.
-/// A file's relative vehicle path is relative to the file; the keyword form's to the working
-/// directory.
+/// `scenario` is a `vdyn.Scenario`, a scenario file (a path; see examples/scenarios/), a dict
+/// with a scenario's keys, or omitted; keyword arguments are scenario keys too (`vehicle`,
+/// `model`, `duration`, `initial`, `steering`, `longitudinal`, `integrator`, `record`, `stop`,
+/// `driver`, `course`, `inputs`, ...; tables as dicts), merged over the scenario's keys.
+/// Quantities are SI numbers or strings with units (`"60km/h"`, `"2deg"`, `"4 s"`). `vehicle`
+/// may also be a `vdyn.Vehicle`. A file's relative vehicle path is relative to the file; the
+/// keyword form's to the working directory.
 ///
 /// The run is `vdyn simulate`'s for the same scenario, bit for bit. Errors: `ScenarioError` for
 /// an unknown or invalid key (named in the message), `VehicleError`, `ModelError`, and
@@ -248,105 +482,9 @@ pub fn simulate(
     scenario: Option<&Bound<'_, PyAny>>,
     keys: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<PyRun> {
-    let units = vdyn::UnitContext::default();
-    let mut given_vehicle: Option<Vehicle> = None;
-    let mut table = toml::Table::new();
-    let mut file: Option<(PathBuf, String)> = None;
-    let mut merged = false;
-    let mut add = |table: &mut toml::Table, d: &Bound<'_, PyDict>| -> PyResult<()> {
-        let d = d.copy()?;
-        if let Some(v) = d.get_item("vehicle")?
-            && let Ok(v) = v.cast::<PyVehicle>()
-        {
-            given_vehicle = Some(v.get().inner.clone());
-            d.set_item("vehicle", v.get().inner.name.clone())?;
-        }
-        let value = vehicle::from_python(d.as_any(), "", KEYWORDS, errors::Kind::Scenario)?;
-        if let toml::Value::Table(t) = value {
-            merge(table, t);
-        }
-        Ok(())
-    };
-    match scenario {
-        None => {}
-        Some(s) if s.is_instance_of::<PyDict>() => {
-            add(&mut table, s.cast::<PyDict>()?)?;
-            merged = true;
-        }
-        Some(s) => {
-            let path: PathBuf = s.extract().map_err(|_| {
-                let shown = s.repr().map_or_else(|_| "?".to_string(), |r| r.to_string());
-                errors::new(
-                    errors::Kind::Scenario,
-                    format!("scenario: {shown} is not a path to a scenario file or a dict of scenario keys"),
-                )
-            })?;
-            let shown = path.display().to_string();
-            let text = std::fs::read_to_string(&path).map_err(|e| {
-                errors::new(errors::Kind::Scenario, format!("cannot read scenario `{shown}`: {e}"))
-            })?;
-            file = Some((path, text));
-        }
-    }
-    if let Some(k) = keys
-        && !k.is_empty()
-    {
-        if let Some((path, text)) = &file {
-            let shown = path.display().to_string();
-            // Parse the file through the library first, so that its own errors name its lines.
-            Scenario::from_toml(text, &shown, &units)
-                .map_err(|e| errors::new(errors::Kind::Scenario, e.to_string()))?;
-            table = toml::from_str(text)
-                .map_err(|e| errors::new(errors::Kind::Scenario, format!("{shown}: {e}")))?;
-        }
-        add(&mut table, k)?;
-        merged = true;
-    }
-    let (scenario, origin, dir) = match (&file, merged) {
-        (Some((path, text)), false) => {
-            let origin = path.display().to_string();
-            let s = Scenario::from_toml(text, &origin, &units)
-                .map_err(|e| errors::new(errors::Kind::Scenario, e.to_string()))?;
-            (s, origin, path.parent().unwrap_or(Path::new(".")).to_path_buf())
-        }
-        (file, _) => {
-            if !table.contains_key("vehicle")
-                || !table.contains_key("model")
-                || !table.contains_key("duration")
-            {
-                let missing: Vec<&str> = ["vehicle", "model", "duration"]
-                    .into_iter()
-                    .filter(|k| !table.contains_key(*k))
-                    .collect();
-                return Err(errors::new(
-                    errors::Kind::Scenario,
-                    format!(
-                        "simulate: missing {} (give a scenario file, or the keys vehicle=, model=, duration=, ...)",
-                        missing.iter().map(|k| format!("`{k}`")).collect::<Vec<_>>().join(", ")
-                    ),
-                ));
-            }
-            let text = toml::to_string(&table)
-                .map_err(|e| errors::new(errors::Kind::Scenario, format!("{KEYWORDS}: {e}")))?;
-            let s = Scenario::from_toml(&text, KEYWORDS, &units)
-                .map_err(|e| errors::new(errors::Kind::Scenario, without_position(&e.to_string())))?;
-            let dir = match file {
-                Some((path, _)) => path.parent().unwrap_or(Path::new(".")).to_path_buf(),
-                None => PathBuf::from("."),
-            };
-            let origin = match file {
-                Some((path, _)) => format!("{} with {KEYWORDS}", path.display()),
-                None => KEYWORDS.to_string(),
-            };
-            (s, origin, dir)
-        }
-    };
-    let vehicle = match given_vehicle {
-        Some(v) => v,
-        None => scenario_vehicle(&scenario, &dir, &origin)?,
-    };
-    let gravity = units.gravity;
-    let p = job::prepare(&scenario, &vehicle, &origin).map_err(from_job)?;
+    let scenario = PyScenario::resolve(py, scenario, keys, KEYWORDS)?;
+    let (vehicle, p) = scenario.prepare()?;
+    let gravity = scenario.inner.units.gravity;
     let states = p.kind.info().states.len();
     let result = py.detach(|| job::run_kind(p.kind, &vehicle, &p.initial, &p.spec, gravity));
     // As `vdyn simulate`: a numerical fault keeps the rows recorded up to it, with the fault as

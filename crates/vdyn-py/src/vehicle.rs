@@ -36,7 +36,7 @@ pub fn resolve(obj: &Bound<'_, PyAny>) -> PyResult<Vehicle> {
     ))
 }
 
-fn to_python<'py>(py: Python<'py>, value: &toml::Value) -> PyResult<Bound<'py, PyAny>> {
+pub fn to_python<'py>(py: Python<'py>, value: &toml::Value) -> PyResult<Bound<'py, PyAny>> {
     Ok(match value {
         toml::Value::String(s) => PyString::new(py, s).into_any(),
         toml::Value::Integer(i) => i.into_pyobject(py)?.into_any(),

@@ -6,7 +6,11 @@
 - ``vdyn.models()``, ``vdyn.derivative(model, x, u, vehicle)``, ``vdyn.initial_state(...)``:
   the model right-hand sides with numpy arrays out and unit strings (``"60km/h"``) accepted in.
 - ``vdyn.simulate(scenario | **keys) -> Run``: vdyn's simulation engine (scenario files or their
-  keys as keyword arguments), the run as numpy arrays, a pandas DataFrame or the CLI's run file.
+  keys as keyword arguments), the run as numpy arrays, a pandas DataFrame or the CLI's run file;
+  ``vdyn.Scenario`` holds a scenario (``Scenario.load(path)``, ``Scenario.from_toml(text)``,
+  keywords) to run or vary.
+- ``vdyn.sweep(plan) -> SweepResult``: ``vdyn sweep`` (grids and Monte Carlo samples of a
+  scenario, in parallel, GIL released, Ctrl-C honoured), the summary as numpy arrays.
 - ``vdyn.loads``, ``vdyn.limits``, ``vdyn.wheel``, ``vdyn.kinematics``, ``vdyn.transform``: axle
   and wheel loads, traction/braking/tipping limits, a rolling body, wheel-centre velocities and
   no-side-slip constraints, body/earth frame transforms, as ``vdyn.Result`` dicts with the
@@ -27,14 +31,17 @@ from ._errors import (
     ParameterError,
     ScenarioError,
     SimulationError,
+    SweepWarning,
     UnitError,
     VdynError,
     VehicleError,
 )
 from ._result import Result
+from ._sweep import SweepResult
 from ._vdyn import (
     Batch,
     Run,
+    Scenario,
     Vehicle,
     __version__,
     derivative,
@@ -45,6 +52,7 @@ from ._vdyn import (
     models,
     quantity,
     simulate,
+    sweep,
     transform,
     wheel,
 )
@@ -57,8 +65,11 @@ __all__ = [
     "ParameterError",
     "Result",
     "Run",
+    "Scenario",
     "ScenarioError",
     "SimulationError",
+    "SweepResult",
+    "SweepWarning",
     "UnitError",
     "VdynError",
     "Vehicle",
@@ -72,6 +83,7 @@ __all__ = [
     "models",
     "quantity",
     "simulate",
+    "sweep",
     "transform",
     "wheel",
 ]

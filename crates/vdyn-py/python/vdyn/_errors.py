@@ -44,3 +44,7 @@ class SimulationError(VdynError):
     message names the time and the state; ``partial`` holds the run up to the fault, if any."""
 
     partial = None
+
+
+class SweepWarning(UserWarning):
+    """Some runs of a sweep failed; their rows have ``error: ...`` as their status."""

@@ -8,6 +8,7 @@ import numpy.typing as npt
 
 from . import commonroad as commonroad
 from ._result import Result
+from ._sweep import SweepResult
 
 __version__: str
 
@@ -195,17 +196,68 @@ class Run:
         """Writes ``vdyn simulate -o``'s run file (``# vdyn run 1``, a ``# meta:`` JSON line, the
         CSV) to ``path``; without a path, returns its text."""
 
-def simulate(
-    scenario: Optional[Union[str, PathLike[str], Mapping[str, Any]]] = None, /, **keys: Any
-) -> Run:
-    """Runs a scenario with vdyn's simulation engine: a scenario file (see examples/scenarios/),
-    or a dict of its keys, or its keys as keyword arguments (``vehicle``, ``model``,
-    ``duration``, ``initial``, ``steering``, ``longitudinal``, ``integrator``, ``record``,
-    ``stop``, ``driver``, ``course``, ``inputs``; tables as dicts), merged over the file's.
-    Quantities are SI numbers or strings with units (``"60km/h"``). ``vehicle`` may be a
-    ``Vehicle``. The same run as ``vdyn simulate`` bit for bit. Raises ``ScenarioError`` naming a
-    bad key, ``VehicleError``, ``ModelError``, ``SimulationError`` (``partial``: the run up to a
+class Scenario:
+    """A scenario: a scenario file's keys, parsed and checked by vdyn, to run (``simulate``) or
+    vary (``sweep``). ``Scenario(source=None, /, **keys)`` takes what ``simulate`` takes (a
+    path, a dict of keys or a ``Scenario``, with keyword arguments merged over it; quantities
+    as SI numbers or strings with units; ``vehicle`` may be a ``Vehicle``). A relative vehicle
+    path is relative to the file's folder (``load``), to ``base`` (``from_toml``), or to the
+    working directory (keywords). Raises ``ScenarioError`` naming the file, line and key."""
+
+    def __init__(
+        self, source: Optional[ScenarioLike] = None, /, **keys: Any
+    ) -> None: ...
+    @staticmethod
+    def load(path: Union[str, PathLike[str]]) -> Scenario:
+        """Reads and checks a scenario file (see examples/scenarios/)."""
+    @staticmethod
+    def from_toml(text: str, base: Optional[Union[str, PathLike[str]]] = None) -> Scenario:
+        """Parses a scenario file's text; errors name it ``scenario text`` with line and column;
+        a relative vehicle path is relative to ``base`` (a folder), else the working directory."""
+    def replace(self, **keys: Any) -> Scenario:
+        """A new scenario with ``keys`` merged over this one's (tables key by key)."""
+    @property
+    def model(self) -> str:
+        """The model's name (``"st"``)."""
+    @property
+    def vehicle(self) -> Vehicle:
+        """The vehicle given, or the preset or vehicle file the scenario names, loaded."""
+    @property
+    def description(self) -> str:
+        """The scenario's free-text description (``""`` when it has none)."""
+    @property
+    def origin(self) -> str:
+        """What errors name the scenario by: its file, ``scenario text`` or the keywords."""
+    def to_dict(self) -> dict[str, Any]:
+        """The keys as written (numbers in SI, strings with units)."""
+    def to_toml(self) -> str:
+        """The keys as scenario-file TOML (``Scenario.from_toml`` reads it back)."""
+
+ScenarioLike = Union[str, PathLike[str], Mapping[str, Any], Scenario]
+
+def simulate(scenario: Optional[ScenarioLike] = None, /, **keys: Any) -> Run:
+    """Runs a scenario with vdyn's simulation engine: a ``Scenario``, a scenario file (see
+    examples/scenarios/), or a dict of its keys, or its keys as keyword arguments (``vehicle``,
+    ``model``, ``duration``, ``initial``, ``steering``, ``longitudinal``, ``integrator``,
+    ``record``, ``stop``, ``driver``, ``course``, ``inputs``; tables as dicts), merged over the
+    scenario's. Quantities are SI numbers or strings with units (``"60km/h"``). ``vehicle`` may be
+    a ``Vehicle``. The same run as ``vdyn simulate`` bit for bit. Raises ``ScenarioError`` naming
+    a bad key, ``VehicleError``, ``ModelError``, ``SimulationError`` (``partial``: the run up to a
     numerical fault)."""
+
+def sweep(
+    plan: Union[str, PathLike[str], Mapping[str, Any]], *, threads: Optional[int] = None
+) -> SweepResult:
+    """Runs a sweep as ``vdyn sweep`` does: ``plan`` is a sweep file (see examples/sweeps/), its
+    TOML text, or a dict of its keys (``scenario``: a path, or here a ``Scenario`` or a dict of
+    scenario keys; ``runs``; ``sample``: ``"grid"``, ``"uniform"`` or ``"normal"``; ``seed``;
+    ``vary``: a list of ``{"name": "init.v", "lo": "60 km/h", "hi": "120 km/h"}``). ``threads``:
+    worker threads (None: all cores). Returns the summary as numpy arrays by column
+    (``SweepResult``; ``units`` gives the SI units; ``to_csv()`` is the CLI's CSV byte for byte).
+    Failed runs keep their rows (``error: ...`` status, NaN values) and are counted in ``failed``
+    and a ``SweepWarning``. The GIL is released while it runs; Ctrl-C raises
+    ``KeyboardInterrupt`` once the runs under way finish. Raises ``ScenarioError`` naming a bad
+    key or variation, ``InputError`` for a bad ``plan`` or ``threads``."""
 
 def loads(
     vehicle: Optional[VehicleLike] = None,
