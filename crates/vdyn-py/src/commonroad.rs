@@ -308,29 +308,40 @@ impl<'py> Reader<'py> {
 
 /// The vehicle described by a parameter object, as far as the function `bit` reads it.
 fn vehicle_from(p: &Bound<'_, PyAny>, bit: u8, function: &str) -> PyResult<Vehicle> {
-    let mut v = template()?.clone();
     if let Ok(native) = p.cast::<VehicleParameters>() {
-        let native = native.borrow();
-        apply(&mut v, &TOP, &native.top, bit, function, None)?;
-        for g in GROUPS {
-            if g.needed_by(bit) {
-                let group = native.groups[g.index()].bind(p.py()).borrow();
-                apply(&mut v, g.fields(), &group.values, bit, function, Some(g))?;
-            }
-        }
-        return Ok(v);
+        return native_vehicle(&native.borrow(), p.py(), bit, function);
     }
-    let py = p.py();
-    let names = names(py);
-    let reader = Reader::new(p.clone(), names);
-    read(&mut v, &TOP, &names.top, &reader, bit, function, None)?;
+    let mut v = template()?.clone();
+    read_foreign(&mut v, p, bit, function)?;
+    Ok(v)
+}
+
+/// The vehicle described by vdyn's own parameter object, as far as the function `bit` reads it.
+fn native_vehicle(native: &VehicleParameters, py: Python<'_>, bit: u8, function: &str) -> PyResult<Vehicle> {
+    let mut v = template()?.clone();
+    apply(&mut v, &TOP, &native.top, bit, function, None)?;
     for g in GROUPS {
         if g.needed_by(bit) {
-            let sub = Reader::new(reader.get(names.group_names[g.index()].bind(py))?, names);
-            read(&mut v, g.fields(), &names.groups[g.index()], &sub, bit, function, Some(g))?;
+            let group = native.groups[g.index()].bind(py).borrow();
+            apply(&mut v, g.fields(), &group.values, bit, function, Some(g))?;
         }
     }
     Ok(v)
+}
+
+/// Reads the parameters the function `bit` uses from a foreign object into `v`.
+fn read_foreign(v: &mut Vehicle, p: &Bound<'_, PyAny>, bit: u8, function: &str) -> PyResult<()> {
+    let py = p.py();
+    let names = names(py);
+    let reader = Reader::new(p.clone(), names);
+    read(v, &TOP, &names.top, &reader, bit, function, None)?;
+    for g in GROUPS {
+        if g.needed_by(bit) {
+            let sub = Reader::new(reader.get(names.group_names[g.index()].bind(py))?, names);
+            read(v, g.fields(), &names.groups[g.index()], &sub, bit, function, Some(g))?;
+        }
+    }
+    Ok(())
 }
 
 fn apply(
@@ -378,9 +389,11 @@ fn read_vector(
     out: &mut [f64],
     function: &str,
     what: &str,
-    names: &str,
+    signals: &[vdyn::models::Signal],
 ) -> PyResult<()> {
+    // The names are joined only for the message.
     let too_short = |len: usize| {
+        let names = signal_names(signals);
         errors::model_error(format!("{function}: `{what}` has {len} values, expected {n} ({names})"))
     };
     let Some(out) = out.get_mut(..n) else { return Err(too_short(0)) };
@@ -430,18 +443,89 @@ fn dynamics<'py>(
     u: &Bound<'py, PyAny>,
     p: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyList>> {
-    let vehicle = vehicle_from(p, bit, function)?;
-    let model = AnyModel::commonroad(kind, &vehicle).map_err(errors::from_model)?;
     let info = kind.info();
     let (nx, nu) = (info.states.len(), info.inputs.len());
     let mut xs = [0.0; 32];
     let mut us = [0.0; 8];
-    read_vector(x, nx, &mut xs, function, "x", &signal_names(info.states))?;
-    read_vector(u, nu, &mut us, function, "u_init", &signal_names(info.inputs))?;
+    read_vector(x, nx, &mut xs, function, "x", info.states)?;
+    read_vector(u, nu, &mut us, function, "u_init", info.inputs)?;
     let mut f = [0.0; 32];
     let (xs, us, f) = (&xs[..nx], &us[..nu], &mut f[..nx]);
-    model.derivative_into(xs, us, f).map_err(errors::from_model)?;
+    with_model(kind, bit, function, p, |model| model.derivative_into(xs, us, f).map_err(errors::from_model))?;
     PyList::new(x.py(), f.iter())
+}
+
+/// The slot of a right-hand side's model in the caches.
+fn slot(bit: u8) -> usize {
+    match bit {
+        KS => 0,
+        KST => 1,
+        ST => 2,
+        STD => 3,
+        _ => 4,
+    }
+}
+
+/// A model built from a `VehicleParameters` object, with the versions of the object and its
+/// groups it was built from.
+struct Cached {
+    versions: [u64; 5],
+    model: AnyModel,
+}
+
+thread_local! {
+    /// Per right-hand side, a vehicle that only that function's parameters are ever written
+    /// into (the others stay NaN, as in [`template`]), so that a call reading a foreign
+    /// parameter object copies no vehicle.
+    static SCRATCH: std::cell::RefCell<[Option<Vehicle>; 5]> = const { std::cell::RefCell::new([None, None, None, None, None]) };
+}
+
+/// Calls `f` with the CommonRoad model of `kind` for the parameters `p`, as far as the function
+/// `bit` reads them. vdyn's own `VehicleParameters` keep the model built for their current
+/// values (rebuilt when an attribute of the object or of one of its groups has been set since);
+/// a foreign object is read again on every call, into a vehicle kept for the function.
+fn with_model<T>(
+    kind: ModelKind,
+    bit: u8,
+    function: &str,
+    p: &Bound<'_, PyAny>,
+    f: impl FnOnce(&AnyModel) -> PyResult<T>,
+) -> PyResult<T> {
+    let py = p.py();
+    if let Ok(native) = p.cast::<VehicleParameters>() {
+        if let Ok(mut params) = native.try_borrow_mut() {
+            let mut versions = [params.version, 0, 0, 0, 0];
+            for g in GROUPS {
+                versions[1 + g.index()] = params.groups[g.index()].bind(py).borrow().version;
+            }
+            let i = slot(bit);
+            if !matches!(&params.cache[i], Some(c) if c.versions == versions) {
+                let vehicle = native_vehicle(&params, py, bit, function)?;
+                let model = AnyModel::commonroad(kind, &vehicle).map_err(errors::from_model)?;
+                params.cache[i] = Some(Cached { versions, model });
+            }
+            if let Some(c) = &params.cache[i] {
+                return f(&c.model);
+            }
+        }
+        let vehicle = vehicle_from(p, bit, function)?;
+        return f(&AnyModel::commonroad(kind, &vehicle).map_err(errors::from_model)?);
+    }
+    // A foreign object: its attributes into the function's own vehicle (a fresh copy of the
+    // template when that is in use, by a call made from inside an attribute read).
+    let scratch = SCRATCH.with(|s| s.try_borrow_mut().ok().and_then(|mut s| s[slot(bit)].take()));
+    let mut vehicle = match scratch {
+        Some(v) => v,
+        None => template()?.clone(),
+    };
+    let read = read_foreign(&mut vehicle, p, bit, function);
+    let result = read.and_then(|()| AnyModel::commonroad(kind, &vehicle).map_err(errors::from_model));
+    SCRATCH.with(|s| {
+        if let Ok(mut s) = s.try_borrow_mut() {
+            s[slot(bit)] = Some(vehicle);
+        }
+    });
+    f(&result?)
 }
 
 /// The single-track model's right-hand side (CommonRoad `vehicle_dynamics_st`): reference
@@ -505,7 +589,7 @@ pub fn vehicle_dynamics_mb<'py>(
 
 fn core_state(init_state: &Bound<'_, PyAny>, n: usize, function: &str) -> PyResult<[f64; 7]> {
     let mut core = [0.0; 7];
-    read_vector(init_state, n, &mut core, function, "init_state", "x, y, steer, v, yaw, yaw_rate, slip")?;
+    read_vector(init_state, n, &mut core, function, "init_state", &crate::convert::CORE)?;
     Ok(core)
 }
 
@@ -564,6 +648,8 @@ pub fn init_mb(init_state: &Bound<'_, PyAny>, p: &Bound<'_, PyAny>) -> PyResult<
 pub struct ParameterGroup {
     group: Group,
     values: Vec<Option<f64>>,
+    /// Counts the attributes set, so that a model cached from these values can tell.
+    version: u64,
 }
 
 fn field_index(fields: &[Field], name: &str) -> Option<usize> {
@@ -608,6 +694,7 @@ impl ParameterGroup {
 
     fn __setattr__(&mut self, name: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
         let path = format!("{}.{name}", self.group.name());
+        self.version += 1;
         match field_index(self.group.fields(), name).and_then(|i| self.values.get_mut(i)) {
             Some(slot) => set_value(slot, value, &path),
             None => Err(pyo3::exceptions::PyAttributeError::new_err(format!(
@@ -634,6 +721,10 @@ impl ParameterGroup {
 pub struct VehicleParameters {
     top: Vec<Option<f64>>,
     groups: [Py<ParameterGroup>; 4],
+    /// Counts the attributes set (a group replaced too).
+    version: u64,
+    /// Per right-hand side (ks, kst, st, std, mb), the model built from these values.
+    cache: [Option<Cached>; 5],
 }
 
 impl VehicleParameters {
@@ -641,11 +732,11 @@ impl VehicleParameters {
         let values = |fields: &[Field]| fields.iter().map(|f| v.and_then(|v| (f.get)(v))).collect::<Vec<_>>();
         let mut groups = Vec::with_capacity(4);
         for g in GROUPS {
-            groups.push(Py::new(py, ParameterGroup { group: g, values: values(g.fields()) })?);
+            groups.push(Py::new(py, ParameterGroup { group: g, values: values(g.fields()), version: 0 })?);
         }
         let groups: [Py<ParameterGroup>; 4] =
             groups.try_into().map_err(|_| errors::parameter_error("internal: four groups".to_string()))?;
-        Ok(VehicleParameters { top: values(&TOP), groups })
+        Ok(VehicleParameters { top: values(&TOP), groups, version: 0, cache: Default::default() })
     }
 }
 
@@ -669,6 +760,7 @@ impl VehicleParameters {
     }
 
     fn __setattr__(&mut self, name: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.version += 1;
         if let Some(g) = GROUPS.iter().find(|g| g.name() == name) {
             let group = value.cast::<ParameterGroup>().map_err(|_| {
                 errors::parameter_error(format!("parameter group `{name}`: expected a {}", g.class_name()))

@@ -193,6 +193,9 @@ def test_attribute_changes_between_calls_take_effect_on_both_kinds_of_parameter_
     u = [0.1, 1.0]
     theirs, ours = parameters_vehicle2(), vc.parameters_vehicle2()
     before = vc.vehicle_dynamics_st(x, u, theirs)
+    # Both objects used once before the change (vdyn keeps a model built from its own object).
+    assert same(vc.vehicle_dynamics_st(x, u, ours), before)
+    assert same(vc.vehicle_dynamics_ks(x, u, ours), vehicle_dynamics_ks(x, u, theirs))
     theirs.tire.p_dy1 = 0.8
     ours.tire.p_dy1 = 0.8
     theirs.m = 1500.0
@@ -205,6 +208,23 @@ def test_attribute_changes_between_calls_take_effect_on_both_kinds_of_parameter_
     theirs.steering.max = 0.04
     ours.steering.max = 0.04
     assert vehicle_dynamics_st(x, u, theirs)[2] == 0.0
+    assert same(vc.vehicle_dynamics_st(x, u, ours), vehicle_dynamics_st(x, u, theirs))
+    # ks reads the same object's other values; each function sees only its own changes.
+    theirs.a, ours.a = 1.3, 1.3
+    assert same(vc.vehicle_dynamics_ks(x, u, ours), vehicle_dynamics_ks(x, u, theirs))
+    assert same(vc.vehicle_dynamics_ks(x, u, theirs), vehicle_dynamics_ks(x, u, theirs))
+    assert same(vc.vehicle_dynamics_st(x, u, ours), vehicle_dynamics_st(x, u, theirs))
+    # A group replaced by another object, then that object changed.
+    other_theirs, other_ours = parameters_vehicle1(), vc.parameters_vehicle1()
+    theirs.tire, ours.tire = other_theirs.tire, other_ours.tire
+    assert same(vc.vehicle_dynamics_st(x, u, ours), vehicle_dynamics_st(x, u, theirs))
+    other_theirs.tire.p_ky1, other_ours.tire.p_ky1 = -30.0, -30.0
+    assert same(vc.vehicle_dynamics_st(x, u, ours), vehicle_dynamics_st(x, u, theirs))
+    # A value read by the function set to None after use: the next call says so.
+    ours.m = None
+    with pytest.raises(vdyn.ParameterError, match=r"vehicle_dynamics_st: parameter `m` is None"):
+        vc.vehicle_dynamics_st(x, u, ours)
+    ours.m = 1500.0
     assert same(vc.vehicle_dynamics_st(x, u, ours), vehicle_dynamics_st(x, u, theirs))
 
 
