@@ -17,7 +17,8 @@ def python_blocks():
 
 def test_the_readme_has_python_examples():
     blocks = python_blocks()
-    assert len(blocks) >= 2 and any("vdyn.simulate(" in b for b in blocks)
+    assert len(blocks) >= 3 and any("vdyn.simulate(" in b for b in blocks)
+    assert any("vdyn.sweep(" in b and "vdyn.Scenario" in b for b in blocks)
 
 
 @pytest.mark.parametrize("index", range(len(python_blocks())))
@@ -28,5 +29,5 @@ def test_a_readme_python_example_runs_as_written(index, tmp_path, monkeypatch, c
     exec(compile(code, f"README.md python example {index + 1}", "exec"), {"__name__": "__readme__"})
     out = capsys.readouterr().out
     assert out.strip(), "the example prints its results"
-    if "to_csv(" in code:
+    if 'to_csv("step-steer.csv")' in code:
         assert (tmp_path / "step-steer.csv").read_text().startswith("# vdyn run 1\n")
