@@ -234,17 +234,36 @@ impl<M: StateDomain> Batch<M> {
         let shared = self.models.len() == 1;
         let models = &self.models;
         let (method, substeps) = (how.method, how.substeps);
-        // Every row is independent: its model, state, done flag and input.
+        // Every row is independent: its model, state, done flag and input. Rows are taken in
+        // pairs, whose RK4 stages are interleaved (two independent dependency chains for the
+        // out-of-order core); a row on its own, or beside one that is done, is stepped alone.
+        // Either way a row's arithmetic is the same, operation for operation.
         let step_rows = |first: usize, states: &mut [M::State], done: &mut [bool], u: &[f64]| {
-            for (k, ((state, done), u)) in
-                states.iter_mut().zip(done.iter_mut()).zip(u.chunks_exact(nu)).enumerate()
-            {
-                let model = if shared { models.first() } else { models.get(first + k) };
-                if let Some(model) = model
-                    && !*done
-                {
-                    *done = !advance(model, state, u, h, substeps, method);
+            let model = |k: usize| if shared { models.first() } else { models.get(first + k) };
+            let mut rows = states.chunks_mut(2).zip(done.chunks_mut(2)).zip(u.chunks(2 * nu));
+            let mut k = 0;
+            for ((states, done), u) in &mut rows {
+                match (states, done) {
+                    ([sa, sb], [da, db]) if !*da && !*db => {
+                        if let (Some(ma), Some(mb)) = (model(k), model(k + 1)) {
+                            let (ua, ub) = u.split_at(nu);
+                            let (a, b) = advance_pair(ma, mb, sa, sb, ua, ub, h, substeps, method);
+                            (*da, *db) = (!a, !b);
+                        }
+                    }
+                    (states, done) => {
+                        for (j, ((state, done), u)) in
+                            states.iter_mut().zip(done.iter_mut()).zip(u.chunks_exact(nu)).enumerate()
+                        {
+                            if let Some(m) = model(k + j)
+                                && !*done
+                            {
+                                *done = !advance(m, state, u, h, substeps, method);
+                            }
+                        }
+                    }
                 }
+                k += 2;
             }
         };
         if threads <= 1 {
@@ -304,6 +323,90 @@ fn advance<M: StateDomain>(
         *state = next;
     }
     true
+}
+
+/// Two vehicles through `substeps` steps of `h`, their RK4 stages interleaved; each result as
+/// [`advance`] gives it for the vehicle alone, bit for bit (the same operations in the same
+/// order as [`rk4_step`]). Explicit Euler has no stages to interleave and steps each alone.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn advance_pair<M: StateDomain>(
+    ma: &M,
+    mb: &M,
+    sa: &mut M::State,
+    sb: &mut M::State,
+    ua: &[f64],
+    ub: &[f64],
+    h: f64,
+    substeps: usize,
+    method: FixedStep,
+) -> (bool, bool) {
+    if !matches!(method, FixedStep::Rk4) {
+        return (advance(ma, sa, ua, h, substeps, method), advance(mb, sb, ub, h, substeps, method));
+    }
+    let (mut ia, mut ib) = (M::Input::zeros(), M::Input::zeros());
+    ia.as_mut().copy_from_slice(ua);
+    ib.as_mut().copy_from_slice(ub);
+    for done in 0..substeps {
+        let (na, nb) = rk4_pair(ma, mb, sa, sb, &ia, &ib, h);
+        let (oka, okb) = (ma.in_domain(&na), mb.in_domain(&nb));
+        if oka {
+            *sa = na;
+        }
+        if okb {
+            *sb = nb;
+        }
+        if !(oka && okb) {
+            // The other one goes on alone.
+            let rest = substeps - done - 1;
+            return (
+                oka && advance(ma, sa, ua, h, rest, method),
+                okb && advance(mb, sb, ub, h, rest, method),
+            );
+        }
+    }
+    (true, true)
+}
+
+/// y + c k, component by component (the integrator's `axpy` with one term).
+#[inline(always)]
+fn add_scaled<S: StateVector>(y: &S, c: f64, k: &S) -> S {
+    let mut out = *y;
+    for (o, ki) in out.as_mut().iter_mut().zip(k.as_ref()) {
+        *o += c * ki;
+    }
+    out
+}
+
+/// One classic RK4 step of two vehicles, stage by stage; each is [`rk4_step`] of its own.
+#[inline(always)]
+fn rk4_pair<M: VehicleModel>(
+    ma: &M,
+    mb: &M,
+    ya: &M::State,
+    yb: &M::State,
+    ua: &M::Input,
+    ub: &M::Input,
+    h: f64,
+) -> (M::State, M::State) {
+    let half = 0.5 * h;
+    let (k1a, k1b) = (ma.derivative(ya, ua), mb.derivative(yb, ub));
+    let (k2a, k2b) =
+        (ma.derivative(&add_scaled(ya, half, &k1a), ua), mb.derivative(&add_scaled(yb, half, &k1b), ub));
+    let (k3a, k3b) =
+        (ma.derivative(&add_scaled(ya, half, &k2a), ua), mb.derivative(&add_scaled(yb, half, &k2b), ub));
+    let (k4a, k4b) =
+        (ma.derivative(&add_scaled(ya, h, &k3a), ua), mb.derivative(&add_scaled(yb, h, &k3b), ub));
+    let sixth = h / 6.0;
+    let combine = |y: &M::State, k1: &M::State, k2: &M::State, k3: &M::State, k4: &M::State| {
+        let mut out = *y;
+        for (i, o) in out.as_mut().iter_mut().enumerate() {
+            let (a, b, c, d) = (k1.as_ref()[i], k2.as_ref()[i], k3.as_ref()[i], k4.as_ref()[i]);
+            *o += sixth * (a + 2.0 * b + 2.0 * c + d);
+        }
+        out
+    };
+    (combine(ya, &k1a, &k2a, &k3a, &k4a), combine(yb, &k1b, &k2b, &k3b, &k4b))
 }
 
 /// A [`Batch`] of a model chosen at run time.
@@ -447,7 +550,7 @@ mod tests {
     #[test]
     fn rows_match_the_scalar_integrator_bit_for_bit_on_any_thread_count() {
         let model = SingleTrack::new(&bmw()).unwrap();
-        let n = 700;
+        let n = 701; // odd: a row without a partner at the end of the batch
         let x0: Vec<f64> = (0..n)
             .flat_map(|i| {
                 let v = 0.05 + 0.04 * i as f64; // through the low-speed switch up to 28 m/s
@@ -505,6 +608,34 @@ mod tests {
         assert_eq!(b.done(), &[false, false]);
         b.write_states(&mut x).unwrap();
         assert!((x[0] - 0.2).abs() < 1e-12 && x[7..].iter().all(|&v| v == 9.0));
+    }
+
+    /// Two vehicles stepped side by side (their RK4 stages interleaved): when one leaves the
+    /// domain part-way through the substeps, the other finishes them exactly as it would alone.
+    #[test]
+    fn a_partner_leaving_the_domain_mid_step_does_not_change_the_other_vehicle() {
+        let model =
+            KinematicSingleTrackTrailer::new(&Vehicle::preset("semi-trailer-truck").unwrap()).unwrap();
+        // Vehicle 1 starts near the jack-knife limit and crosses it within the substeps.
+        let x0 = [0.0, 0.0, 0.0, 10.0, 0.0, 0.0, 0.0, 0.0, 0.7, 10.0, 0.0, -1.45];
+        let u = [0.0, 0.0, 0.4, 0.0];
+        let (dt, substeps) = (1.0, 8);
+        let mut b = Batch::new(model, 2).unwrap();
+        b.reset(&x0, None).unwrap();
+        b.step(&u, dt, &Stepping { method: FixedStep::Rk4, substeps, threads: 1 }).unwrap();
+        assert_eq!(b.done(), &[false, true]);
+        let mut alone = Batch::new(model, 1).unwrap();
+        alone.reset(&x0[..6], None).unwrap();
+        alone.step(&u[..2], dt, &Stepping { method: FixedStep::Rk4, substeps, threads: 1 }).unwrap();
+        let (mut x, mut want) = ([0.0; 12], [0.0; 6]);
+        b.write_states(&mut x).unwrap();
+        alone.write_states(&mut want).unwrap();
+        assert_eq!(&x[..6], &want);
+        assert!(
+            x[6..].iter().all(|v| v.is_finite()) && x[11].abs() < FRAC_PI_2,
+            "its last state in the domain"
+        );
+        assert_ne!(&x[6..], &x0[6..], "it moved for the substeps before it left");
     }
 
     #[test]
