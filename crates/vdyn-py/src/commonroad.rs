@@ -511,21 +511,24 @@ fn with_model<T>(
         let vehicle = vehicle_from(p, bit, function)?;
         return f(&AnyModel::commonroad(kind, &vehicle).map_err(errors::from_model)?);
     }
-    // A foreign object: its attributes into the function's own vehicle (a fresh copy of the
-    // template when that is in use, by a call made from inside an attribute read).
-    let scratch = SCRATCH.with(|s| s.try_borrow_mut().ok().and_then(|mut s| s[slot(bit)].take()));
-    let mut vehicle = match scratch {
-        Some(v) => v,
-        None => template()?.clone(),
-    };
-    let read = read_foreign(&mut vehicle, p, bit, function);
-    let result = read.and_then(|()| AnyModel::commonroad(kind, &vehicle).map_err(errors::from_model));
-    SCRATCH.with(|s| {
-        if let Ok(mut s) = s.try_borrow_mut() {
-            s[slot(bit)] = Some(vehicle);
+    // A foreign object: its attributes into the function's own vehicle, in place (a fresh copy
+    // of the template when that is in use, by a call made from inside an attribute read).
+    let model = SCRATCH.with(|s| match s.try_borrow_mut() {
+        Ok(mut slots) => {
+            let vehicle = match &mut slots[slot(bit)] {
+                Some(v) => v,
+                empty => empty.insert(template()?.clone()),
+            };
+            read_foreign(vehicle, p, bit, function)?;
+            AnyModel::commonroad(kind, vehicle).map_err(errors::from_model)
         }
-    });
-    f(&result?)
+        Err(_) => {
+            let mut vehicle = template()?.clone();
+            read_foreign(&mut vehicle, p, bit, function)?;
+            AnyModel::commonroad(kind, &vehicle).map_err(errors::from_model)
+        }
+    })?;
+    f(&model)
 }
 
 /// The single-track model's right-hand side (CommonRoad `vehicle_dynamics_st`): reference

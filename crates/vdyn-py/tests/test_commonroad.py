@@ -310,3 +310,27 @@ def test_odeint_runs_are_identical(model):
     a = odeint(lambda x, t: package_f(x, u, theirs), x0, t, rtol=1e-9, atol=1e-11)
     b = odeint(lambda x, t: vdyn_f(x, u, ours), x0, t, rtol=1e-9, atol=1e-11)
     assert np.array_equal(a, b)
+
+
+def test_a_parameter_read_that_calls_the_function_again_gives_the_same_numbers():
+    # A foreign object whose `m` is a property that itself calls vehicle_dynamics_st: the inner
+    # call cannot use the vehicle the outer one is filling, and neither call sees the other's.
+    x = [0.0, 0.0, 0.05, 15.0, 0.1, 0.2, 0.01]
+    u = [0.1, 1.0]
+    inner = parameters_vehicle1()
+
+    class Nested:
+        def __init__(self):
+            self.__dict__.update({k: v for k, v in vars(parameters_vehicle2()).items() if k != "m"})
+
+        @property
+        def m(self):
+            self.seen = vc.vehicle_dynamics_st(x, u, inner)
+            return 1400.0
+
+    p = Nested()
+    want = parameters_vehicle2()
+    want.m = 1400.0
+    assert same(vc.vehicle_dynamics_st(x, u, p), vehicle_dynamics_st(x, u, want))
+    assert same(p.seen, vehicle_dynamics_st(x, u, inner))
+    assert same(vc.vehicle_dynamics_st(x, u, inner), vehicle_dynamics_st(x, u, inner))
