@@ -1,14 +1,16 @@
-"""Benchmarks of the Python package vdyn (issue targets; the figures go to docs/performance.md).
+"""Benchmarks of the Python package vdyn (the figures go to docs/performance.md).
 
     maturin develop --release -m crates/vdyn-py/Cargo.toml   # into a venv with the peer package
+                                                             # (not target/venv: tools/test's)
     python bench/python_bench.py [--quick]
 
 1. One call of vdyn.commonroad.vehicle_dynamics_st against the package's function: with vdyn's own
    parameters_vehicle2() and with the package's parameter object (read again on every call).
 2. Batch.step with n = 4096 st vehicles, RK4, 1 ms steps, in vehicle-steps per second, beside a
    Python RK4 loop over the package's vehicle_dynamics_st in the same run.
-3. vdyn.simulate of a 10 s st run against the CLI's in-process time (only where vdyn.simulate
-   exists).
+3. vdyn.simulate of a 10 s st run (RK4, 1 ms) against the CLI's in-process time for the same
+   scenario (its wall time minus that of a 1 ms run: process start, parsing and writing); the CLI
+   is target/release/vdyn (cargo build --release) or VDYN_CLI.
 
 Timings are best-of-repeats wall clock (time.perf_counter); no result is asserted.
 """
@@ -85,13 +87,18 @@ def batch_step(quick):
         b = vdyn.Batch("st", "bmw-320i", n, threads=threads)
         b.reset(x0)
         b.step(u, 0.001, out=out)  # warm-up (thread pool start)
-        best_rate = 0.0
+        best_rate, best_cpu = 0.0, 0.0
         for _ in range(3):
-            start = time.perf_counter()
+            start, cpu = time.perf_counter(), time.process_time()
             for _ in range(steps):
                 b.step(u, 0.001, out=out)
             best_rate = max(best_rate, n * steps / (time.perf_counter() - start))
-        result["vdyn_vehicle_steps_per_s" + ("" if threads is None else "_1_thread")] = best_rate
+            best_cpu = max(best_cpu, n * steps / (time.process_time() - cpu))
+        suffix = "" if threads is None else "_1_thread"
+        result["vdyn_vehicle_steps_per_s" + suffix] = best_rate
+        # Per second of CPU time of this process (all its threads): what a core gives the loop
+        # when other processes take a share of it.
+        result["vdyn_vehicle_steps_per_cpu_s" + suffix] = best_cpu
     # The package under a plain Python RK4 loop, a few vehicles (it is slow).
     p = parameters_vehicle2()
     vehicles, py_steps = 4, (50 if quick else 250)
@@ -105,10 +112,71 @@ def batch_step(quick):
     return result
 
 
-def simulate():
-    if not hasattr(vdyn, "simulate"):
-        return {"skipped": "vdyn.simulate is not in this build"}
-    return {"skipped": "not measured yet"}
+SIMULATE_KEYS = {
+    "vehicle": "bmw-320i",
+    "model": "st",
+    "duration": "10 s",
+    "initial": {"init": [0.0, 0.0, 0.0, 15.0, 0.0, 0.0, 0.0]},
+    "inputs": [0.05, 0.5],
+    "integrator": {"method": "rk4", "step": "1 ms"},
+    "record": {"every": 100},
+}
+
+
+def simulate(quick):
+    """vdyn.simulate of a 10 s st run (RK4, 1 ms, every 100th step recorded) against the CLI's
+    in-process time for the same scenario file: the best wall time of `vdyn simulate FILE -o
+    OUT` minus the best of the same with a 1 ms duration (process start, parsing, writing)."""
+    import pathlib
+    import subprocess
+    import tempfile
+
+    run = vdyn.simulate(**SIMULATE_KEYS)
+    n, r = (3, 5) if quick else (10, 10)
+    python = best(lambda k: [vdyn.simulate(**SIMULATE_KEYS) for _ in range(k)], n, r)
+    scenario = vdyn.Scenario(**SIMULATE_KEYS)
+    from_object = best(lambda k: [vdyn.simulate(scenario) for _ in range(k)], n, r)
+    root = pathlib.Path(__file__).resolve().parents[1]
+    cli = pathlib.Path(os.environ.get("VDYN_CLI", root / "target" / "release" / "vdyn"))
+    result = {
+        "steps": run.summary["steps"],
+        "python_simulate_keywords_ms": python * 1e3,
+        "python_simulate_scenario_object_ms": from_object * 1e3,
+    }
+    if not cli.exists():
+        result["cli"] = f"skipped: no {cli} (cargo build --release, or set VDYN_CLI)"
+        return result
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = pathlib.Path(tmp)
+        (tmp / "long.toml").write_text(scenario.to_toml())
+        (tmp / "short.toml").write_text(scenario.replace(duration="1 ms").to_toml())
+
+        def wall(name, k):
+            for _ in range(k):
+                subprocess.run([str(cli), "simulate", str(tmp / name), "-o", str(tmp / "out.csv")], check=True,
+                               stdout=subprocess.DEVNULL)
+
+        repeats = 10 if quick else 30
+        long = best(lambda k: wall("long.toml", k), 1, repeats)
+        short = best(lambda k: wall("short.toml", k), 1, repeats)
+        out = (tmp / "out.csv").read_text()
+    assert out.startswith("# vdyn run 1")
+    in_process = long - short
+    result.update({
+        "cli_wall_10s_ms": long * 1e3,
+        "cli_wall_1ms_ms": short * 1e3,
+        "cli_in_process_ms": in_process * 1e3,
+        "python_over_cli": python / in_process,
+    })
+    return result
+
+
+def cpu_model():
+    try:
+        with open("/proc/cpuinfo") as f:
+            return next((line.split(":", 1)[1].strip() for line in f if line.startswith("model name")), "?")
+    except OSError:
+        return "?"
 
 
 def main():
@@ -118,11 +186,13 @@ def main():
         "vdyn": vdyn.__version__,
         "python": sys.version.split()[0],
         "cpus": os.cpu_count(),
+        "cpu_model": cpu_model(),
         "loadavg_1_5_15": [round(v, 2) for v in load],
         "vehicle_dynamics_st": single_call(quick),
         "batch_step_st_rk4_1ms": batch_step(quick),
-        "simulate_st_10s": simulate(),
+        "simulate_st_10s": simulate(quick),
     }
+    report["loadavg_after"] = [round(v, 2) for v in os.getloadavg()]
     print(json.dumps(report, indent=2))
 
 
