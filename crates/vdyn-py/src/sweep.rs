@@ -65,6 +65,12 @@ fn read_plan(py: Python<'_>, plan: &Bound<'_, PyAny>) -> PyResult<(SweepFile, Op
             scenario = Some(PyScenario::resolve(py, Some(&s), None, "sweep plan scenario")?);
             // The file's required key; the scenario above is used instead.
             d.set_item("scenario", "")?;
+        } else if let Some(s) = d.get_item("scenario")?
+            && !s.is_instance_of::<PyString>()
+            && let Ok(path) = s.extract::<PathBuf>()
+        {
+            // A path object (`pathlib.Path`), as its text.
+            d.set_item("scenario", path.display().to_string())?;
         }
         let value = vehicle::from_python(d.as_any(), "", PLAN, errors::Kind::Scenario)?;
         let text = toml::to_string(&value)

@@ -85,6 +85,8 @@ hi = "120 km/h"
     from_text = vdyn.sweep(text.replace("examples/", str(ROOT / "examples") + "/"))
     from_path = vdyn.sweep({"scenario": str(STEP_STEER), "runs": 2, "vary": [{"name": "init.v", "lo": "60 km/h", "hi": "120 km/h"}]})
     assert from_text.to_csv() == from_path.to_csv()
+    as_path_object = vdyn.sweep({"scenario": STEP_STEER, "runs": 2, "vary": [{"name": "init.v", "lo": "60 km/h", "hi": "120 km/h"}]})
+    assert as_path_object.to_csv() == from_path.to_csv()
     result = vdyn.sweep({"scenario": KS, "runs": 5, "vary": [{"name": "init.v", "lo": "10 m/s", "hi": "30 m/s"}]})
     assert np.allclose(result["final.x"], 2.0 * np.array([10, 15, 20, 25, 30]), rtol=0, atol=1e-9)
     assert np.allclose(result["distance_m"], result["final.x"], rtol=1e-12)
