@@ -49,7 +49,7 @@ def test_a_scenario_file_runs_as_the_cli_runs_it_bit_for_bit(scenario, run_cli, 
     assert columns[1 : 1 + len(names)] == names
     assert run.states.shape == (rows.shape[0], len(names))
     assert np.array_equal(run.states, rows[:, 1 : 1 + len(names)])
-    for i, c in enumerate(columns):
+    for i, c in enumerate(columns[1:], start=1):
         assert np.array_equal(run[c], rows[:, i]), c
     # The summary, key for key.
     assert run.summary == json.loads(summary.read_text())
