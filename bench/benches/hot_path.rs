@@ -2,7 +2,7 @@
 //! 1 ms, a bare hand-written loop of the single-track equations as the no-abstraction baseline,
 //! and a sweep of 64 runs on one thread (`bench/sweep-scaling.sh` measures the thread scaling).
 //!
-//! Run: `cargo bench -p vdyn --bench hot_path`. Report ratios against the baseline measured in
+//! Run: `cargo bench -p vdyn-bench --bench hot_path`. Report ratios against the baseline measured in
 //! the same run (the machine is shared): `docs/performance.md` records them.
 
 #![allow(clippy::expect_used, reason = "a benchmark on the built-in presets fails loudly if they break")]
@@ -172,31 +172,32 @@ fn bare_loop<const REGROUPED: bool>(p: &BareSt, x0: [f64; 7], u: [f64; 2], n: us
 }
 
 /// The bare loop's hand-written RK4 around a model's own right-hand side: separates the cost of
-/// the generic integrator from the cost of the model.
-fn hand_rk4<M: VehicleModel<State = [f64; 7], Input = [f64; 2]>>(
+/// the generic integrator from the cost of the model (and, for `mb`, whose equations are not
+/// written out by hand here, is the bare loop the engine is measured against).
+fn hand_rk4<const N: usize, M: VehicleModel<State = [f64; N], Input = [f64; 2]>>(
     m: &M,
-    x0: [f64; 7],
+    x0: [f64; N],
     u: [f64; 2],
     n: usize,
     h: f64,
-) -> [f64; 7] {
+) -> [f64; N] {
     let mut x = x0;
     for _ in 0..n {
         let k1 = m.derivative(&x, &u);
         let mut y = x;
-        for j in 0..7 {
+        for j in 0..N {
             y[j] = x[j] + 0.5 * h * k1[j];
         }
         let k2 = m.derivative(&y, &u);
-        for j in 0..7 {
+        for j in 0..N {
             y[j] = x[j] + 0.5 * h * k2[j];
         }
         let k3 = m.derivative(&y, &u);
-        for j in 0..7 {
+        for j in 0..N {
             y[j] = x[j] + h * k3[j];
         }
         let k4 = m.derivative(&y, &u);
-        for j in 0..7 {
+        for j in 0..N {
             x[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
         }
     }
@@ -321,6 +322,9 @@ fn runs(c: &mut Criterion) {
     });
     let mb = MultiBody::new(&v).expect("mb");
     let x0 = mb.init(&CORE).expect("init");
+    group.bench_function("mb_model_in_hand_written_rk4", |b| {
+        b.iter(|| hand_rk4(black_box(&mb), x0, black_box(INPUT), n, STEP))
+    });
     group.bench_function("mb", |b| b.iter(|| run_model(black_box(&mb), x0, black_box(INPUT))));
     group.bench_function("mb_simulate_engine", |b| {
         b.iter(|| simulate(black_box(&mb), x0, &spec, G).expect("run").rows.len())
