@@ -10,7 +10,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use vdyn::Vehicle;
-use vdyn::integrate::{RightHandSide, integrate_fixed, rk4_step};
+use vdyn::integrate::{FixedStep, RightHandSide, integrate_fixed, rk4_step};
 use vdyn::models::VehicleModel;
 use vdyn::models::{
     ks::KinematicSingleTrack, kst::KinematicSingleTrackTrailer, mb::MultiBody, pm::PointMass,
@@ -215,7 +215,7 @@ impl<M: VehicleModel> RightHandSide<M::State> for Held<'_, M> {
 }
 
 fn run_model<M: VehicleModel>(model: &M, x0: M::State, u: M::Input) -> M::State {
-    integrate_fixed(&mut Held(model, u), 0.0, x0, DURATION, STEP, true)
+    integrate_fixed(&mut Held(model, u), 0.0, x0, DURATION, STEP, FixedStep::Rk4)
 }
 
 fn input_of<M: VehicleModel>(values: &[f64]) -> M::Input {

@@ -209,8 +209,9 @@ pub fn prepare_run(scenario: Option<&Path>, a: &RunFlags, edge: &Edge) -> Result
         p.spec.solver.step = edge.positive("--step", s, Dimension::Time)?;
     }
     if let Some(m) = &a.integrator {
-        p.spec.solver.method = Method::parse(m)
-            .ok_or_else(|| anyhow!("--integrator: `{m}` is not one of rk4, dopri5, euler"))?;
+        p.spec.solver.method = m
+            .parse::<Method>()
+            .map_err(|_| anyhow!("--integrator: `{m}` is not one of rk4, dopri5, euler"))?;
     }
     if let Some(name) = &a.arithmetic {
         p.spec.solver.arithmetic = crate::args::arithmetic("--arithmetic", name)?;

@@ -59,6 +59,14 @@ pub enum IntegrateError {
         /// What was expected.
         expected: &'static str,
     },
+    /// A method name that is none of the known ones.
+    #[error("`{name}` is not one of {expected}")]
+    UnknownMethod {
+        /// The name given.
+        name: String,
+        /// The known names.
+        expected: &'static str,
+    },
     /// Too many steps.
     #[error("more than {max_steps} steps before t = {time} s")]
     TooManySteps {
@@ -162,9 +170,89 @@ pub fn hermite<S: StateVector>(t0: f64, y0: &S, d0: &S, t1: f64, y1: &S, d1: &S,
     out
 }
 
+/// The integration method of a run: the fixed-step methods [`Method::Euler`] and
+/// [`Method::Rk4`], or the error-controlled [`Method::Dopri5`]. Each runs as a [`Stepper`]
+/// ([`FixedStepper`], [`Dopri5`]); [`Method::fixed`] names the fixed-step ones.
+///
+/// Names (`FromStr`, `Display`, JSON): `euler`, `rk4`, `dopri5`.
+///
+/// ```
+/// use vdyn::integrate::{FixedStep, Method};
+/// let m: Method = "dopri5".parse()?;
+/// assert_eq!((m, m.to_string(), m.fixed()), (Method::Dopri5, "dopri5".to_string(), None));
+/// assert_eq!("rk4".parse::<Method>()?.fixed(), Some(FixedStep::Rk4));
+/// assert!("rk5".parse::<Method>().unwrap_err().to_string().contains("euler, rk4, dopri5"));
+/// # Ok::<(), vdyn::integrate::IntegrateError>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Method {
+    /// Explicit Euler, fixed step.
+    Euler,
+    /// Classic RK4, fixed step (the default).
+    #[default]
+    Rk4,
+    /// Adaptive Dormand–Prince 5(4), output on the dense-output interpolant.
+    Dopri5,
+}
+
+impl Method {
+    /// The names, for help texts and errors.
+    pub const NAMES: &'static str = "euler, rk4, dopri5";
+
+    /// Every method, in the order of [`Method::NAMES`].
+    pub const ALL: [Method; 3] = [Method::Euler, Method::Rk4, Method::Dopri5];
+
+    /// The name: `euler`, `rk4` or `dopri5`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Euler => "euler",
+            Method::Rk4 => "rk4",
+            Method::Dopri5 => "dopri5",
+        }
+    }
+
+    /// The fixed-step method this is, or `None` for the adaptive DOPRI5.
+    pub fn fixed(self) -> Option<FixedStep> {
+        match self {
+            Method::Euler => Some(FixedStep::Euler),
+            Method::Rk4 => Some(FixedStep::Rk4),
+            Method::Dopri5 => None,
+        }
+    }
+}
+
+impl std::str::FromStr for Method {
+    type Err = IntegrateError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Method::ALL
+            .into_iter()
+            .find(|m| m.name() == s.trim())
+            .ok_or_else(|| IntegrateError::UnknownMethod { name: s.to_string(), expected: Method::NAMES })
+    }
+}
+
+impl std::fmt::Display for Method {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl From<FixedStep> for Method {
+    fn from(m: FixedStep) -> Method {
+        match m {
+            FixedStep::Euler => Method::Euler,
+            FixedStep::Rk4 => Method::Rk4,
+        }
+    }
+}
+
 /// A fixed-step method: classic RK4 (the default) or explicit Euler. The stepping loops of the
 /// run engine and of [`crate::batch`] take one and step with [`FixedStep::step`] or
-/// [`FixedStep::step_from`], which inline into the loop.
+/// [`FixedStep::step_from`], which inline into the loop; [`FixedStepper`] runs one as a
+/// [`Stepper`].
+///
+/// Names (`FromStr`, `Display`): `euler`, `rk4`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum FixedStep {
     /// Classic RK4 (the default), as `vdyn simulate`'s `rk4`.
@@ -181,6 +269,22 @@ impl FixedStep {
             "rk4" => Some(FixedStep::Rk4),
             "euler" => Some(FixedStep::Euler),
             _ => None,
+        }
+    }
+
+    /// The name: `rk4` or `euler`.
+    pub fn name(self) -> &'static str {
+        Method::from(self).name()
+    }
+
+    /// |R(z)| of the method's stability function at z = hλ: the factor by which one step
+    /// multiplies the solution of ẋ = λx. R(z) = 1 + z for Euler, R(z) = 1 + z + z²/2 + z³/6 +
+    /// z⁴/24 for the classic RK4 (Hairer & Wanner, *Solving ODEs II*, sec. IV.2).
+    pub fn amplification(self, z: nalgebra::Complex<f64>) -> f64 {
+        let one = nalgebra::Complex::new(1.0, 0.0);
+        match self {
+            FixedStep::Euler => (one + z).norm(),
+            FixedStep::Rk4 => (one + z * (one + z * (0.5 + z * (1.0 / 6.0 + z / 24.0)))).norm(),
         }
     }
 
@@ -211,28 +315,226 @@ impl FixedStep {
     }
 }
 
+impl std::str::FromStr for FixedStep {
+    type Err = IntegrateError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        FixedStep::parse(s.trim())
+            .ok_or_else(|| IntegrateError::UnknownMethod { name: s.to_string(), expected: "euler, rk4" })
+    }
+}
+
+impl std::fmt::Display for FixedStep {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// The fixed-step grid from `t0` to `t_end`: steps of exactly `h` but the last, which lands on
+/// `t_end` (see [`fixed_step_count`]). Step `i` (from 0) ends at t₀ + (i + 1) h, the last at
+/// `t_end`; every fixed-step loop of vdyn takes its times from here, so that they agree to the bit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FixedGrid {
+    /// Start [s].
+    pub t0: f64,
+    /// End [s].
+    pub t_end: f64,
+    /// Step [s].
+    pub h: f64,
+    /// Number of steps.
+    pub n: usize,
+}
+
+impl FixedGrid {
+    /// The grid of steps `h` over [t0, t_end].
+    pub fn new(t0: f64, t_end: f64, h: f64) -> FixedGrid {
+        FixedGrid { t0, t_end, h, n: fixed_step_count(t_end - t0, h) }
+    }
+
+    /// The end time of step `i` (from 0): t₀ + (i + 1) h, or `t_end` for the last step.
+    #[inline(always)]
+    pub fn end_of(&self, i: usize) -> f64 {
+        if i + 1 >= self.n { self.t_end } else { self.t0 + (i + 1) as f64 * self.h }
+    }
+
+    /// Steps along the grid from `y0` with `method`, calling `after(i, t, y)` after each step
+    /// `i` with its end (t, y); `after` returning `Break` ends the loop there. Returns the last
+    /// state reached and the number of steps taken.
+    ///
+    /// The plain loop of vdyn's fixed-step runs (no event location, no dense output): the state
+    /// stays in registers, four evaluations of f per RK4 step.
+    #[inline(always)]
+    pub fn run<S: StateVector, B>(
+        &self,
+        f: &mut impl RightHandSide<S>,
+        y0: S,
+        method: FixedStep,
+        mut after: impl FnMut(usize, f64, &S, f64, &S) -> std::ops::ControlFlow<B>,
+    ) -> Result<(S, usize), B> {
+        let (mut t, mut y) = (self.t0, y0);
+        for i in 0..self.n {
+            let t1 = self.end_of(i);
+            // Every step is exactly h but the last, which lands on t_end.
+            let h = if i + 1 == self.n { t1 - t } else { self.h };
+            let y1 = method.step(f, t, &y, h);
+            if let std::ops::ControlFlow::Break(b) = after(i, t1, &y1, t, &y) {
+                return Err(b);
+            }
+            t = t1;
+            y = y1;
+        }
+        Ok((y, self.n))
+    }
+}
+
 /// Fixed-step integration from `t0` to `t_end` with steps of `h` (the last one shortened to land
-/// exactly on `t_end`). Returns the final state. `rk4 = false` uses explicit Euler.
+/// exactly on `t_end`) by `method`. Returns the final state.
+///
+/// ```
+/// use vdyn::integrate::{FixedStep, integrate_fixed};
+/// // ẏ = −y from y(0) = 1: y(1) = e⁻¹, RK4's error at h = 0.01 is far below 1e-9.
+/// let y = integrate_fixed(&mut |_t, y: &[f64; 1]| [-y[0]], 0.0, [1.0], 1.0, 0.01, FixedStep::Rk4);
+/// assert!((y[0] - (-1.0f64).exp()).abs() < 1e-9);
+/// ```
 pub fn integrate_fixed<S: StateVector>(
     f: &mut impl RightHandSide<S>,
     t0: f64,
     y0: S,
     t_end: f64,
     h: f64,
-    rk4: bool,
+    method: FixedStep,
 ) -> S {
-    let mut t = t0;
-    let mut y = y0;
-    let n = fixed_step_count(t_end - t0, h);
-    for i in 0..n {
-        // Every step is exactly h but the last, which lands on t_end.
-        let last = i + 1 == n;
-        let t_next = if last { t_end } else { t0 + (i + 1) as f64 * h };
-        let hi = if last { t_end - t } else { h };
-        y = if rk4 { rk4_step(f, t, &y, hi) } else { euler_step(f, t, &y, hi) };
-        t = t_next;
+    let grid = FixedGrid::new(t0, t_end, h);
+    match grid.run(f, y0, method, |_, _, _, _, _| std::ops::ControlFlow::<()>::Continue(())) {
+        Ok((y, _)) => y,
+        Err(()) => y0,
     }
-    y
+}
+
+/// A time-stepping method in the manner of an ODE solver object: it holds (t, y) and its stop
+/// time, [`Stepper::step`] takes one accepted step (never past the stop time), and
+/// [`Stepper::interpolate`] evaluates the solution anywhere in the last step, so that output
+/// times and event times need not be step times.
+///
+/// [`FixedStepper`] (Euler, RK4, with the cubic Hermite interpolant) and [`Dopri5`] (its
+/// 4th-order continuous extension) implement it; the run engine drives either through one loop.
+pub trait Stepper<S: StateVector> {
+    /// Current time [s].
+    fn t(&self) -> f64;
+    /// Current state.
+    fn y(&self) -> &S;
+    /// Start of the last step [s] (the start time before the first step).
+    fn t_prev(&self) -> f64;
+    /// State at the start of the last step.
+    fn y_prev(&self) -> &S;
+    /// The stop time [s]: no step goes past it.
+    fn t_stop(&self) -> f64;
+    /// Steps taken so far.
+    fn steps(&self) -> usize;
+    /// Takes one step towards the stop time. A fixed-step method may return a non-finite state
+    /// (the caller checks it, so that its error can name the state); DOPRI5 never accepts one.
+    ///
+    /// # Errors
+    ///
+    /// The adaptive method's [`IntegrateError`]s (step size underflow, too many steps).
+    fn step(&mut self, f: &mut impl RightHandSide<S>) -> Result<(), IntegrateError>;
+    /// The solution at `t` in [`Stepper::t_prev`], [`Stepper::t`]; exactly [`Stepper::y`] at
+    /// t = [`Stepper::t`].
+    fn interpolate(&self, t: f64) -> S;
+    /// True when the stop time is reached.
+    fn done(&self) -> bool {
+        self.t() >= self.t_stop()
+    }
+}
+
+/// A fixed-step method ([`FixedStep`]) on a [`FixedGrid`] as a [`Stepper`]: each step also
+/// evaluates f at its end, which is the next step's first stage (four evaluations per RK4 step)
+/// and the end slope of the cubic Hermite interpolant ([`hermite`], third order) used for output
+/// and events between steps.
+#[derive(Debug, Clone)]
+pub struct FixedStepper<S: StateVector> {
+    method: FixedStep,
+    grid: FixedGrid,
+    i: usize,
+    t: f64,
+    y: S,
+    dy: S,
+    t_prev: f64,
+    y_prev: S,
+    dy_prev: S,
+}
+
+impl<S: StateVector> FixedStepper<S> {
+    /// Starts `method` at (t0, y0) on steps of `h` to `t_end`.
+    pub fn new(f: &mut impl RightHandSide<S>, method: FixedStep, t0: f64, y0: S, t_end: f64, h: f64) -> Self {
+        let dy = f.eval(t0, &y0);
+        Self {
+            method,
+            grid: FixedGrid::new(t0, t_end, h),
+            i: 0,
+            t: t0,
+            y: y0,
+            dy,
+            t_prev: t0,
+            y_prev: y0,
+            dy_prev: dy,
+        }
+    }
+
+    /// The grid it steps on.
+    pub fn grid(&self) -> &FixedGrid {
+        &self.grid
+    }
+}
+
+impl<S: StateVector> Stepper<S> for FixedStepper<S> {
+    fn t(&self) -> f64 {
+        self.t
+    }
+    fn y(&self) -> &S {
+        &self.y
+    }
+    fn t_prev(&self) -> f64 {
+        self.t_prev
+    }
+    fn y_prev(&self) -> &S {
+        &self.y_prev
+    }
+    fn t_stop(&self) -> f64 {
+        self.grid.t_end
+    }
+    fn steps(&self) -> usize {
+        self.i
+    }
+    fn done(&self) -> bool {
+        self.i >= self.grid.n
+    }
+
+    #[inline(always)]
+    fn step(&mut self, f: &mut impl RightHandSide<S>) -> Result<(), IntegrateError> {
+        if self.i >= self.grid.n {
+            return Ok(());
+        }
+        let t1 = self.grid.end_of(self.i);
+        let h = if self.i + 1 == self.grid.n { t1 - self.t } else { self.grid.h };
+        // dy = f(t, y) is known from the previous step (FSAL): four evaluations per RK4 step.
+        let y1 = self.method.step_from(f, self.t, &self.y, &self.dy, h);
+        (self.t_prev, self.y_prev, self.dy_prev) = (self.t, self.y, self.dy);
+        self.t = t1;
+        self.y = y1;
+        // A non-finite state is the caller's to report; f is not evaluated there.
+        if y1.as_ref().iter().all(|v| v.is_finite()) {
+            self.dy = f.eval(t1, &y1);
+        }
+        self.i += 1;
+        Ok(())
+    }
+
+    fn interpolate(&self, t: f64) -> S {
+        if t == self.t {
+            return self.y;
+        }
+        hermite(self.t_prev, &self.y_prev, &self.dy_prev, self.t, &self.y, &self.dy, t)
+    }
 }
 
 /// Number of fixed steps of size `h` that cover `span`, the last possibly shortened; a remainder
@@ -350,6 +652,8 @@ pub struct Dopri5<S: StateVector> {
     r4: S,
     r5: S,
     h_last: f64,
+    // The stop time of the `Stepper` interface.
+    t_stop: f64,
     /// Accepted steps so far.
     pub accepted: usize,
     /// Rejected steps so far.
@@ -400,10 +704,17 @@ impl<S: StateVector> Dopri5<S> {
             r4: S::zeros(),
             r5: S::zeros(),
             h_last: 0.0,
+            t_stop: f64::INFINITY,
             accepted: 0,
             rejected: 0,
             evaluations: 1,
         })
+    }
+
+    /// The same integrator with the stop time `t_stop` of its [`Stepper`] interface (no stop
+    /// time by default; [`Dopri5::step`] takes its own).
+    pub fn until(self, t_stop: f64) -> Self {
+        Self { t_stop, ..self }
     }
 
     /// Current time [s].
@@ -568,6 +879,42 @@ impl<S: StateVector> Dopri5<S> {
             }
         }
         Ok(self.y)
+    }
+}
+
+impl<S: StateVector> Stepper<S> for Dopri5<S> {
+    fn t(&self) -> f64 {
+        self.t
+    }
+    fn y(&self) -> &S {
+        &self.y
+    }
+    fn t_prev(&self) -> f64 {
+        self.t_prev
+    }
+    fn y_prev(&self) -> &S {
+        // The dense output's constant term is the state at the start of the last step.
+        &self.r1
+    }
+    fn t_stop(&self) -> f64 {
+        self.t_stop
+    }
+    fn steps(&self) -> usize {
+        self.accepted
+    }
+
+    /// One accepted step towards [`Dopri5::until`]'s stop time, then the step limit
+    /// ([`Dopri5Settings::max_steps`]).
+    fn step(&mut self, f: &mut impl RightHandSide<S>) -> Result<(), IntegrateError> {
+        Dopri5::step(self, f, self.t_stop)?;
+        if self.accepted > self.settings.max_steps {
+            return Err(IntegrateError::TooManySteps { time: self.t, max_steps: self.settings.max_steps });
+        }
+        Ok(())
+    }
+
+    fn interpolate(&self, t: f64) -> S {
+        if t == self.t { self.y } else { self.dense(t) }
     }
 }
 

@@ -22,9 +22,9 @@ fn err2(a: &[f64], b: &[f64]) -> f64 {
 }
 
 /// Observed order log2(e(h)/e(h/2)) for the fixed-step methods on the oscillator to t = 2.
-fn fixed_order(rk4: bool, h: f64) -> f64 {
+fn fixed_order(method: FixedStep, h: f64) -> f64 {
     let e = |h: f64| {
-        let y = integrate_fixed(&mut oscillator, 0.0, [1.0, 0.0], 2.0, h, rk4);
+        let y = integrate_fixed(&mut oscillator, 0.0, [1.0, 0.0], 2.0, h, method);
         err2(&y, &exact_osc(2.0))
     };
     (e(h) / e(h / 2.0)).log2()
@@ -40,13 +40,13 @@ fn dopri_fixed(h: f64, t_end: f64) -> Dopri5<[f64; 1]> {
 
 #[test]
 fn euler_converges_with_order_one() {
-    let p = fixed_order(false, 0.01);
+    let p = fixed_order(FixedStep::Euler, 0.01);
     assert!((p - 1.0).abs() < 0.05, "observed order {p}");
 }
 
 #[test]
 fn rk4_converges_with_order_four() {
-    let p = fixed_order(true, 0.05);
+    let p = fixed_order(FixedStep::Rk4, 0.05);
     assert!((p - 4.0).abs() < 0.1, "observed order {p}");
 }
 
@@ -157,4 +157,65 @@ fn fixed_steps_land_on_end_time() {
     assert_eq!(fixed_step_count(1.0, 0.1), 10);
     assert_eq!(fixed_step_count(1.05, 0.1), 11);
     assert_eq!(fixed_step_count(0.0, 0.1), 0);
+}
+
+/// Drives any stepper to its stop time, with the largest error of its interpolant against the
+/// exact oscillator at the middle of every step.
+fn drive(stepper: &mut impl Stepper<[f64; 2]>) -> f64 {
+    let mut worst: f64 = 0.0;
+    while !stepper.done() {
+        stepper.step(&mut oscillator).unwrap();
+        let tm = 0.5 * (stepper.t_prev() + stepper.t());
+        worst = worst.max(err2(&stepper.interpolate(tm), &exact_osc(tm)));
+        assert_eq!(stepper.interpolate(stepper.t()), *stepper.y(), "exact at the step's end");
+    }
+    worst
+}
+
+#[test]
+fn the_fixed_stepper_steps_as_integrate_fixed_does_bit_for_bit() {
+    for method in [FixedStep::Euler, FixedStep::Rk4] {
+        // 2.05 / 0.1: twenty steps of 0.1 and a last one of 0.05.
+        let mut s = FixedStepper::new(&mut oscillator, method, 0.0, [1.0, 0.0], 2.05, 0.1);
+        drive(&mut s);
+        let plain = integrate_fixed(&mut oscillator, 0.0, [1.0, 0.0], 2.05, 0.1, method);
+        assert_eq!((s.t(), *s.y(), s.steps()), (2.05, plain, 21), "{method}");
+    }
+}
+
+#[test]
+fn the_fixed_steppers_interpolant_converges_with_order_four() {
+    // RK4's global error and the cubic Hermite interpolant's are both O(h⁴) at mid-step.
+    let e = |h: f64| drive(&mut FixedStepper::new(&mut oscillator, FixedStep::Rk4, 0.0, [1.0, 0.0], 2.0, h));
+    let p = (e(0.1) / e(0.05)).log2();
+    assert!((p - 4.0).abs() < 0.3, "observed order {p}");
+}
+
+#[test]
+fn dopri5_as_a_stepper_stops_at_its_stop_time_as_advance_to_does() {
+    let s = Dopri5Settings { rtol: 1e-8, atol: 1e-10, ..Default::default() };
+    let mut stepper = Dopri5::new(&mut oscillator, 0.0, [1.0, 0.0], s).unwrap().until(7.5);
+    let worst = drive(&mut stepper);
+    assert!(worst < 1e-6, "dense error {worst}");
+    let mut d = Dopri5::new(&mut oscillator, 0.0, [1.0, 0.0], s).unwrap();
+    let y = d.advance_to(&mut oscillator, 7.5).unwrap();
+    assert_eq!((stepper.t(), *stepper.y(), stepper.steps()), (7.5, y, d.accepted));
+    // The step limit holds through the trait as in advance_to.
+    let few = Dopri5Settings { max_steps: 3, ..s };
+    let mut stepper = Dopri5::new(&mut oscillator, 0.0, [1.0, 0.0], few).unwrap().until(7.5);
+    let err = (0..10).find_map(|_| Stepper::step(&mut stepper, &mut oscillator).err());
+    assert!(matches!(err, Some(IntegrateError::TooManySteps { max_steps: 3, .. })), "{err:?}");
+}
+
+#[test]
+fn methods_read_back_their_names() {
+    for m in Method::ALL {
+        assert_eq!(m.to_string().parse::<Method>(), Ok(m));
+        assert_eq!(serde_json::to_string(&m).unwrap(), format!("\"{m}\""));
+        if let Some(fixed) = m.fixed() {
+            assert_eq!(Method::from(fixed), m);
+            assert_eq!(fixed.to_string().parse::<FixedStep>(), Ok(fixed));
+        }
+    }
+    assert!(matches!("dopri5".parse::<FixedStep>(), Err(IntegrateError::UnknownMethod { .. })));
 }

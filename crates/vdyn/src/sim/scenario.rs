@@ -482,7 +482,7 @@ impl Scenario {
         }
         let method = match self.integrator.method.as_deref() {
             None => Method::Rk4,
-            Some(m) => Method::parse(m).ok_or_else(|| {
+            Some(m) => m.parse::<Method>().map_err(|_| {
                 inv(
                     "integrator.method",
                     format!(

@@ -14,42 +14,15 @@
 //! state it is given (the run's initial state), and a model whose fastest mode grows later in a
 //! run (std and mb approaching standstill) can still outgrow a step that passed here.
 
+use crate::integrate::FixedStep;
 use crate::models::{StateVector, VehicleModel};
 use nalgebra::{Complex, DMatrix};
-
-/// A fixed-step method, for its stability function.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum FixedMethod {
-    /// Explicit Euler.
-    Euler,
-    /// Classic RK4.
-    Rk4,
-}
-
-impl FixedMethod {
-    /// |R(z)| of the method's stability function at z = hλ.
-    pub fn amplification(self, z: Complex<f64>) -> f64 {
-        let one = Complex::new(1.0, 0.0);
-        match self {
-            FixedMethod::Euler => (one + z).norm(),
-            FixedMethod::Rk4 => (one + z * (one + z * (0.5 + z * (1.0 / 6.0 + z / 24.0)))).norm(),
-        }
-    }
-
-    /// The method's name as the settings spell it.
-    pub fn name(self) -> &'static str {
-        match self {
-            FixedMethod::Euler => "euler",
-            FixedMethod::Rk4 => "rk4",
-        }
-    }
-}
 
 /// A decaying mode of the model that the step makes grow.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct UnstableStep {
     /// The method.
-    pub method: FixedMethod,
+    pub method: FixedStep,
     /// The step asked for [s].
     pub step_s: f64,
     /// The mode λ [1/s] (real part, imaginary part) with the largest growth per step.
@@ -114,12 +87,13 @@ pub fn modes<M: VehicleModel>(model: &M, x: &M::State, u: &M::Input) -> Option<V
 ///
 /// ```
 /// use vdyn::models::{VehicleModel, st::SingleTrack};
-/// use vdyn::sim::stability::{FixedMethod, fixed_step_stability};
+/// use vdyn::integrate::FixedStep;
+/// use vdyn::sim::stability::fixed_step_stability;
 /// let st = SingleTrack::new(&vdyn::Vehicle::preset("bmw-320i")?)?;
 /// let x = st.init(&[0.0, 0.0, 0.0, 60.0 / 3.6, 0.0, 0.0, 0.0]).unwrap();
 /// let u = [0.02, 0.0];
-/// assert!(fixed_step_stability(&st, &x, &u, FixedMethod::Rk4, 0.001).is_none());
-/// let bad = fixed_step_stability(&st, &x, &u, FixedMethod::Euler, 0.5).unwrap();
+/// assert!(fixed_step_stability(&st, &x, &u, FixedStep::Rk4, 0.001).is_none());
+/// let bad = fixed_step_stability(&st, &x, &u, FixedStep::Euler, 0.5).unwrap();
 /// assert!(bad.growth_per_step > 1.0 && bad.stable_step_s < 0.5);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
@@ -127,7 +101,7 @@ pub fn fixed_step_stability<M: VehicleModel>(
     model: &M,
     x: &M::State,
     u: &M::Input,
-    method: FixedMethod,
+    method: FixedStep,
     step: f64,
 ) -> Option<UnstableStep> {
     let modes = modes(model, x, u)?;
@@ -198,8 +172,8 @@ mod tests {
     fn euler_on_a_real_mode_is_stable_up_to_two_over_lambda() {
         // λ = −50 1/s: Euler is stable for h ≤ 2/50 = 0.04 s (|1 + hλ| ≤ 1).
         let m = Linear { a: [[-50.0, 0.0], [0.0, -1.0]] };
-        assert!(fixed_step_stability(&m, &[1.0, 1.0], &[], FixedMethod::Euler, 0.039).is_none());
-        let bad = fixed_step_stability(&m, &[1.0, 1.0], &[], FixedMethod::Euler, 0.05).unwrap();
+        assert!(fixed_step_stability(&m, &[1.0, 1.0], &[], FixedStep::Euler, 0.039).is_none());
+        let bad = fixed_step_stability(&m, &[1.0, 1.0], &[], FixedStep::Euler, 0.05).unwrap();
         assert!((bad.stable_step_s - 0.04).abs() < 1e-9, "{bad:?}");
         assert!((bad.mode_per_s.0 + 50.0).abs() < 1e-6);
         assert!((bad.growth_per_step - 1.5).abs() < 1e-6, "|1 − 2.5| = 1.5: {bad:?}");
@@ -210,7 +184,7 @@ mod tests {
         // RK4's stability interval on the negative real axis ends at z ≈ −2.785293563405282
         // (the real root of 1 + z + z²/2 + z³/6 + z⁴/24 = 1 other than 0).
         let m = Linear { a: [[-100.0, 0.0], [0.0, -1.0]] };
-        let bad = fixed_step_stability(&m, &[0.0, 0.0], &[], FixedMethod::Rk4, 0.05).unwrap();
+        let bad = fixed_step_stability(&m, &[0.0, 0.0], &[], FixedStep::Rk4, 0.05).unwrap();
         assert!((bad.stable_step_s * 100.0 - 2.785293563405282).abs() < 1e-6, "{bad:?}");
     }
 
@@ -218,11 +192,11 @@ mod tests {
     fn an_oscillating_mode_needs_the_complex_stability_region() {
         // λ = −1 ± 20i: Euler needs |1 + hλ|² = (1 − h)² + 400h² ≤ 1, i.e. h ≤ 2/401.
         let m = Linear { a: [[-1.0, 20.0], [-20.0, -1.0]] };
-        let bad = fixed_step_stability(&m, &[1.0, 0.0], &[], FixedMethod::Euler, 0.01).unwrap();
+        let bad = fixed_step_stability(&m, &[1.0, 0.0], &[], FixedStep::Euler, 0.01).unwrap();
         assert!((bad.stable_step_s - 2.0 / 401.0).abs() < 1e-9, "{bad:?}");
         assert!((bad.mode_per_s.1.abs() - 20.0).abs() < 1e-6);
         // A growing mode of the model itself is not the integrator's fault.
         let growing = Linear { a: [[3.0, 0.0], [0.0, 2.0]] };
-        assert!(fixed_step_stability(&growing, &[1.0, 1.0], &[], FixedMethod::Euler, 10.0).is_none());
+        assert!(fixed_step_stability(&growing, &[1.0, 1.0], &[], FixedStep::Euler, 10.0).is_none());
     }
 }

@@ -11,7 +11,7 @@
 #![cfg(test)]
 
 use vdyn::Vehicle;
-use vdyn::integrate::integrate_fixed;
+use vdyn::integrate::{FixedStep, integrate_fixed};
 use vdyn::models::VehicleModel;
 use vdyn::models::mb::MultiBody;
 
@@ -21,7 +21,7 @@ const G: f64 = 9.81;
 fn steady(m: &MultiBody, steer: f64, t: f64) -> ([f64; 29], f64) {
     let x0 = m.init(&[0.0, 0.0, steer, 15.0, 0.0, 0.0, 0.0]).unwrap();
     let u = [0.0, 0.0];
-    let x = integrate_fixed(&mut |_, x: &[f64; 29]| m.derivative(x, &u), 0.0, x0, t, 1e-3, true);
+    let x = integrate_fixed(&mut |_, x: &[f64; 29]| m.derivative(x, &u), 0.0, x0, t, 1e-3, FixedStep::Rk4);
     let a_y = m.outputs(&x, &u).lat_accel;
     (x, a_y)
 }

@@ -48,9 +48,13 @@
 //!
 //! `settings` (what a run is: [`RunSpec`], [`Solver`], [`StopEvents`], [`Control`]), `control`
 //! (the model's inputs from raw values, signals or the driver), `stepping` (the model as the
-//! integrators' right-hand side, the plain fixed-step loop), `recording` (columns, rows,
-//! [`Recorded`]), `summary` ([`Summary`], [`StopReason`]), `errors` ([`SimError`], [`Diverged`]);
-//! [`simulate`] here runs them in order.
+//! integrators' right-hand side; the plain fixed-step loop of runs without events, and one loop
+//! for any [`Stepper`](crate::integrate::Stepper) — [`FixedStepper`](crate::integrate::FixedStepper)
+//! or [`Dopri5`](crate::integrate::Dopri5) — that records the output times on the stepper's
+//! interpolant, locates stop events on it and sweeps the footprint over the cones), `recording`
+//! (columns, rows, [`Recorded`]), `summary` ([`Summary`] tallied from the typed outputs as each
+//! row is recorded, [`StopReason`]), `errors` ([`SimError`], [`Diverged`]); [`simulate`] here
+//! runs them in order.
 
 mod control;
 mod errors;
@@ -68,14 +72,11 @@ pub use summary::{StopReason, Summary, Warning};
 use control::{Inputs, roles};
 use errors::non_finite;
 use recording::{Layout, row};
-use stepping::{HeldRhs, ModelRhs, plain_fixed_steps};
-use summary::summarise;
+use stepping::{HeldRhs, ModelRhs, Outputs, Watch, min_load, plain_fixed_steps, run_stepper};
+use summary::Tally;
 
-use crate::integrate::{
-    Dopri5, Dopri5Settings, FixedStep, IntegrateError, RightHandSide, fixed_step_count, hermite, locate_event,
-};
+use crate::integrate::{Dopri5, Dopri5Settings, FixedGrid, FixedStepper, IntegrateError};
 use crate::models::StateVector;
-use crate::sim::course::Course;
 use crate::sim::loads::WheelLoads;
 
 /// Runs `model` from `x0` as `spec` says, with `gravity` [m/s²] for the summary in g.
@@ -137,7 +138,7 @@ pub fn simulate<M: WheelLoads>(
     if s.record_every == 0 {
         return Err(SimError::Invalid { name: "record_every", value: 0.0, expected: "a whole number ≥ 1" });
     }
-    if matches!(s.method, Method::Euler | Method::Rk4) && s.step > spec.duration {
+    if s.method.fixed().is_some() && s.step > spec.duration {
         return Err(SimError::Invalid {
             name: "step",
             value: s.step,
@@ -145,7 +146,7 @@ pub fn simulate<M: WheelLoads>(
         });
     }
     // Bounds that keep a mistyped step or duration from running for hours or filling memory.
-    if matches!(s.method, Method::Euler | Method::Rk4) && spec.duration / s.step > MAX_FIXED_STEPS {
+    if s.method.fixed().is_some() && spec.duration / s.step > MAX_FIXED_STEPS {
         return Err(SimError::Invalid {
             name: "step",
             value: s.step,
@@ -184,59 +185,49 @@ pub fn simulate<M: WheelLoads>(
     let inputs = Inputs { control: &spec.control, roles, hint: std::cell::Cell::new(0) };
     let u0 = inputs.at(model, 0.0, &x0);
     let held = matches!(spec.control, Control::Raw(_)).then_some(u0);
-    let fixed = match s.method {
-        Method::Euler => Some(crate::sim::stability::FixedMethod::Euler),
-        Method::Rk4 => Some(crate::sim::stability::FixedMethod::Rk4),
-        Method::Dopri5 => None,
-    };
     // A fixed step beyond the linear stability limit of a decaying mode at the initial state:
     // a run that then reaches absurd magnitudes blew up for numerical reasons and fails with the
     // step to try; one that stays bounded (a stiff mode held back by saturating tyres, such as
     // std's wheel spin) keeps its rows with a warning.
-    let unstable =
-        fixed.and_then(|fixed| crate::sim::stability::fixed_step_stability(model, &x0, &u0, fixed, s.step));
+    let unstable = s
+        .method
+        .fixed()
+        .and_then(|fixed| crate::sim::stability::fixed_step_stability(model, &x0, &u0, fixed, s.step));
     let mut f = ModelRhs { model, inputs: &inputs, held };
     let (columns, units) = columns(model);
     let layout = Layout::of(model);
     let mut rows = Vec::new();
-    let record = |t: f64, x: &M::State, rows: &mut Vec<Vec<f64>>| {
+    // The reference path of the path errors: the course's, which the run does not change.
+    let reference = match &spec.control {
+        Control::Driver { course, .. } => Some(&course.reference),
+        _ => None,
+    };
+    let mut tally = Tally::new(reference);
+    // One row and its summary channels per output time.
+    let mut record = |t: f64, x: &M::State| {
         let u = inputs.at(model, t, x);
         let o = model.outputs(x, &u);
-        rows.push(row(model, t, x, &u, &o, layout));
+        let loads = model.wheel_loads(x);
+        let r = row(model, t, x, &u, &o, loads, layout);
+        tally.add(t, &o, loads, &r, reference);
+        rows.push(r);
     };
-    record(0.0, &x0, &mut rows);
+    record(0.0, &x0);
 
-    // Event functions: speed (speed_zero) and the smallest normal load (wheel_lift).
-    let speed = |x: &M::State| model.outputs(x, &M::Input::zeros()).speed;
-    let min_load =
-        |x: &M::State| model.wheel_loads(x).map_or(1.0, |f| f.iter().copied().fold(f64::INFINITY, f64::min));
-    let lift = spec.stop.wheel_lift;
-    let fp = spec.footprint;
-    let check_cones = |x: &M::State, course: &mut Option<Course>| -> bool {
-        match (course.as_mut(), fp) {
-            (Some(c), Some(fp)) if !c.cones.is_empty() => {
-                let o = model.outputs(x, &M::Input::zeros());
-                c.mark_hits(o.cg_x, o.cg_y, o.yaw, fp) > 0
-            }
-            _ => false,
-        }
-    };
-    // Without cones, skip the sub-step interpolation that only the cone check needs.
-    let has_cones = fp.is_some() && course.as_ref().is_some_and(|c| !c.cones.is_empty());
+    let min_load = |x: &M::State| min_load(model, x);
+    let has_cones = spec.footprint.is_some() && course.as_ref().is_some_and(|c| !c.cones.is_empty());
     let t_end = spec.duration;
     let mut stop_reason = StopReason::Duration;
     let mut steps = 0usize;
-    // Sub-sampling interval for cone checks inside a step [s].
-    let cone_dt = 0.005;
 
-    // The integration loop; a numerical fault leaves the rows recorded so far in `rows`.
+    // The integration; a numerical fault leaves the rows recorded so far in `rows`.
     let outcome = (|| -> Result<(), SimError> {
-        match s.method {
-            Method::Euler | Method::Rk4 if !(spec.stop.speed_zero || lift || has_cones) => {
-                let n = fixed_step_count(t_end, s.step);
-                let grid = (s.step, t_end, n);
-                let fixed = if s.method == Method::Rk4 { FixedStep::Rk4 } else { FixedStep::Euler };
-                let rec = |t: f64, x: &M::State| record(t, x, &mut rows);
+        let mut rec = |t: f64, x: &M::State| record(t, x);
+        let watch = Watch { model, stop: spec.stop, footprint: spec.footprint, has_cones };
+        match s.method.fixed() {
+            // Without stop events or cones: the plain loop, state in registers.
+            Some(fixed) if !(spec.stop.speed_zero || spec.stop.wheel_lift || has_cones) => {
+                let grid = FixedGrid::new(0.0, t_end, s.step);
                 let done = match held {
                     Some(input) => {
                         let mut f = HeldRhs { model, input };
@@ -252,148 +243,22 @@ pub fn simulate<M: WheelLoads>(
                     }
                 }
             }
-            // With stop events or cones: each step keeps its start and both end slopes for the
-            // Hermite interpolant that locates events and sweeps the footprint between steps.
-            Method::Euler | Method::Rk4 => {
-                let fixed = if s.method == Method::Rk4 { FixedStep::Rk4 } else { FixedStep::Euler };
-                let n = fixed_step_count(t_end, s.step);
-                let mut t = 0.0;
-                let mut x = x0;
-                let mut dx = f.eval(t, &x);
-                let mut lift_time = None;
-                let mut record_countdown = s.record_every;
-                for i in 0..n {
-                    let t1 = if i + 1 == n { t_end } else { (i + 1) as f64 * s.step };
-                    // Every step is exactly the step size but the last, which lands on t_end.
-                    let h = if i + 1 == n { t1 - t } else { s.step };
-                    // dx = f(t, x) is known from the previous step (FSAL): four evaluations per RK4 step.
-                    let x1 = fixed.step_from(&mut f, t, &x, &dx, h);
-                    if x1.as_ref().iter().any(|v| !v.is_finite()) {
-                        return Err(non_finite(model, t1, &x1, t, &x, lift_time));
-                    }
-                    if lift_time.is_none() && min_load(&x1) <= 0.0 {
-                        lift_time = Some(t1);
-                    }
-                    let dx1 = f.eval(t1, &x1);
-                    steps += 1;
-                    let interp = |tt: f64| hermite(t, &x, &dx, t1, &x1, &dx1, tt);
-                    if spec.stop.speed_zero {
-                        let (g0, g1) = (speed(&x), speed(&x1));
-                        if g0 > 0.0 && g1 <= 0.0 {
-                            let te = locate_event(interp, |_, y| speed(y), (t, g0), (t1, g1), 1e-9);
-                            let xe = interp(te);
-                            record(te, &xe, &mut rows);
-                            stop_reason = StopReason::SpeedZero;
-                            break;
-                        }
-                    }
-                    if lift {
-                        let (g0, g1) = (min_load(&x), min_load(&x1));
-                        if g0 > 0.0 && g1 <= 0.0 {
-                            let te = locate_event(interp, |_, y| min_load(y), (t, g0), (t1, g1), 1e-9);
-                            record(te, &interp(te), &mut rows);
-                            stop_reason = StopReason::WheelLift;
-                            break;
-                        }
-                    }
-                    let mut hit_at = None;
-                    if has_cones {
-                        let sub = ((h / cone_dt).ceil() as usize).max(1);
-                        for k in 1..=sub {
-                            let tt = t + h * k as f64 / sub as f64;
-                            if check_cones(&interp(tt), &mut course) && hit_at.is_none() {
-                                hit_at = Some(tt);
-                            }
-                        }
-                    }
-                    if let (true, Some(th)) = (spec.stop.cone_hit, hit_at) {
-                        record(th, &interp(th), &mut rows);
-                        stop_reason = StopReason::ConeHit;
-                        break;
-                    }
-                    t = t1;
-                    x = x1;
-                    dx = dx1;
-                    record_countdown -= 1;
-                    if record_countdown == 0 || i + 1 == n {
-                        record(t, &x, &mut rows);
-                        record_countdown = s.record_every;
-                    }
-                }
+            // With stop events or cones: the stepper's interpolant (cubic Hermite) locates events
+            // and sweeps the footprint between steps; the rows are the step ends.
+            Some(fixed) => {
+                let stepper = FixedStepper::new(&mut f, fixed, 0.0, x0, t_end, s.step);
+                let outputs = Outputs::Steps { every: s.record_every, grid: *stepper.grid() };
+                let run = run_stepper(stepper, &mut f, &watch, outputs, &mut course, &mut rec, &mut steps);
+                stop_reason = run?;
             }
-            Method::Dopri5 => {
+            // DOPRI5: rows on the uniform grid of step × record_every, on the dense output.
+            None => {
                 let settings =
                     Dopri5Settings { rtol: s.rtol, atol: s.atol, max_step: 0.05, ..Default::default() };
-                let mut d = Dopri5::new(&mut f, 0.0, x0, settings)?;
-                let dt_rec = s.step * s.record_every as f64;
-                let mut k_next = 1usize;
-                'outer: while d.t() < t_end {
-                    let (t0, x0s) = (d.t(), *d.y());
-                    d.step(&mut f, t_end)?;
-                    steps += 1;
-                    if steps > settings.max_steps {
-                        return Err(IntegrateError::TooManySteps {
-                            time: d.t(),
-                            max_steps: settings.max_steps,
-                        }
-                        .into());
-                    }
-                    let t1 = d.t();
-                    // A stop event in this step: speed reaching zero first, then a wheel lifting.
-                    let mut event = None;
-                    if spec.stop.speed_zero {
-                        let (g0, g1) = (speed(&x0s), speed(d.y()));
-                        if g0 > 0.0 && g1 <= 0.0 {
-                            let te =
-                                locate_event(|tt| d.dense(tt), |_, y| speed(y), (t0, g0), (t1, g1), 1e-9);
-                            event = Some((te, StopReason::SpeedZero));
-                        }
-                    }
-                    if lift && event.is_none() {
-                        let (g0, g1) = (min_load(&x0s), min_load(d.y()));
-                        if g0 > 0.0 && g1 <= 0.0 {
-                            let te =
-                                locate_event(|tt| d.dense(tt), |_, y| min_load(y), (t0, g0), (t1, g1), 1e-9);
-                            event = Some((te, StopReason::WheelLift));
-                        }
-                    }
-                    if let Some((te, reason)) = event {
-                        // The grid rows before the event, then the event itself as the last row.
-                        while (k_next as f64) * dt_rec < te - 1e-12 {
-                            let tr = k_next as f64 * dt_rec;
-                            record(tr, &d.dense(tr), &mut rows);
-                            k_next += 1;
-                        }
-                        record(te, &d.dense(te), &mut rows);
-                        stop_reason = reason;
-                        break 'outer;
-                    }
-                    let sub = (((t1 - t0) / cone_dt).ceil() as usize).max(1);
-                    let mut hit_at = None;
-                    for k in 1..=sub {
-                        let tt = t0 + (t1 - t0) * k as f64 / sub as f64;
-                        if check_cones(&d.dense(tt), &mut course) && hit_at.is_none() {
-                            hit_at = Some(tt);
-                        }
-                    }
-                    let limit = match (spec.stop.cone_hit, hit_at) {
-                        (true, Some(th)) => th,
-                        _ => t1,
-                    };
-                    while (k_next as f64) * dt_rec < limit - 1e-9 * dt_rec {
-                        let tr = k_next as f64 * dt_rec;
-                        record(tr, &d.dense(tr), &mut rows);
-                        k_next += 1;
-                    }
-                    if spec.stop.cone_hit && hit_at.is_some() {
-                        record(limit, &d.dense(limit), &mut rows);
-                        stop_reason = StopReason::ConeHit;
-                        break;
-                    }
-                    if t1 >= t_end {
-                        record(t_end, d.y(), &mut rows);
-                    }
-                }
+                let stepper = Dopri5::new(&mut f, 0.0, x0, settings)?.until(t_end);
+                let outputs = Outputs::Uniform { dt: s.step * s.record_every as f64, t_end };
+                let run = run_stepper(stepper, &mut f, &watch, outputs, &mut course, &mut rec, &mut steps);
+                stop_reason = run?;
             }
         }
         Ok(())
@@ -426,10 +291,8 @@ pub fn simulate<M: WheelLoads>(
         if let Some(k) = rows.iter().position(|r| r.iter().any(|v| !v.is_finite())) {
             rows.truncate(k);
         }
-        let summary = summarise(
+        let summary = tally.up_to_non_finite().summary(
             model,
-            layout,
-            &rows,
             course.as_ref(),
             s.method,
             StopReason::NumericalFault,
@@ -443,7 +306,7 @@ pub fn simulate<M: WheelLoads>(
             partial: Recorded { columns, units, rows, summary, course },
         })));
     }
-    let mut summary = summarise(model, layout, &rows, course.as_ref(), s.method, stop_reason, steps, gravity);
+    let mut summary = tally.summary(model, course.as_ref(), s.method, stop_reason, steps, gravity);
     if let Some(unstable) = unstable {
         if summary.peak_lat_accel_g > BLOWN_UP_LAT_ACCEL_G || summary.peak_yaw_rate_radps > BLOWN_UP_YAW_RATE
         {

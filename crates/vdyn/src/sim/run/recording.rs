@@ -40,8 +40,8 @@ impl Recorded {
     }
 }
 
-/// Where the derived channels sit in a recorded row: typed indices, fixed by the model when
-/// the run starts, so that the summary reads channels, not column names.
+/// Where the derived channels sit in a recorded row, fixed by the model when the run starts (the
+/// summary does not read rows: it is tallied from the typed outputs as they are recorded).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(super) struct Layout {
     /// The first derived column, `cg_x`; `cg_y`, `heading`, `speed`, `yaw_rate_out`,
@@ -72,31 +72,6 @@ impl Layout {
         let wheel_loads = take(model.wheel_loads(&M::State::zeros()).is_some(), 4);
         let attitude = take(M::HAS_ATTITUDE, 3);
         Layout { derived, hitch, wheel_loads, attitude, len: next }
-    }
-
-    /// Earth x of the CG [m].
-    pub(super) fn cg_x(self) -> usize {
-        self.derived
-    }
-    /// Earth y of the CG [m].
-    pub(super) fn cg_y(self) -> usize {
-        self.derived + 1
-    }
-    /// CG speed [m/s].
-    pub(super) fn speed(self) -> usize {
-        self.derived + 3
-    }
-    /// Yaw rate, counter-clockwise [rad/s].
-    pub(super) fn yaw_rate(self) -> usize {
-        self.derived + 4
-    }
-    /// Lateral acceleration, left positive [m/s²].
-    pub(super) fn lat_accel(self) -> usize {
-        self.derived + 6
-    }
-    /// Front road-wheel angle, left positive [rad].
-    pub(super) fn steer(self) -> usize {
-        self.derived + 7
     }
 }
 
@@ -155,6 +130,7 @@ pub(super) fn row<M: WheelLoads>(
     x: &M::State,
     u: &M::Input,
     o: &StandardOutputs,
+    loads: Option<[f64; 4]>,
     layout: Layout,
 ) -> Vec<f64> {
     let mut r = Vec::with_capacity(layout.len);
@@ -176,7 +152,7 @@ pub(super) fn row<M: WheelLoads>(
         r.push(o.hitch_angle.unwrap_or(f64::NAN));
     }
     if layout.wheel_loads.is_some() {
-        r.extend_from_slice(&model.wheel_loads(x).unwrap_or([f64::NAN; 4]));
+        r.extend_from_slice(&loads.unwrap_or([f64::NAN; 4]));
     }
     if layout.attitude.is_some() {
         let e = model.attitude(x);
@@ -202,16 +178,18 @@ mod tests {
                     let (names, _) = columns(&model);
                     let l = Layout::of(&model);
                     assert_eq!(names.len(), l.len, "{kind:?}");
-                    for (i, n) in [
-                        (l.cg_x(), "cg_x"),
-                        (l.cg_y(), "cg_y"),
-                        (l.speed(), "speed"),
-                        (l.yaw_rate(), "yaw_rate_out"),
-                        (l.lat_accel(), "lat_accel"),
-                        (l.steer(), "steer_angle"),
-                    ] {
-                        assert_eq!(names[i], n, "{kind:?}");
-                    }
+                    let derived = [
+                        "cg_x",
+                        "cg_y",
+                        "heading",
+                        "speed",
+                        "yaw_rate_out",
+                        "long_accel",
+                        "lat_accel",
+                        "steer_angle",
+                        "slip_angle_cg",
+                    ];
+                    assert_eq!(names[l.derived..l.derived + 9], derived, "{kind:?}");
                     let at = |i: Option<usize>| i.map(|i| names[i].as_str());
                     assert_eq!(at(l.hitch), l.hitch.map(|_| "hitch_angle_out"), "{kind:?}");
                     assert_eq!(at(l.wheel_loads), l.wheel_loads.map(|_| "fz_fl"), "{kind:?}");

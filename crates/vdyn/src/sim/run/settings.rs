@@ -1,40 +1,16 @@
 //! What a run is: the integrator settings, the stop events, the control and the duration.
 
+pub use crate::integrate::Method;
 use crate::models::{Arithmetic, Gear, LowSpeed, ModelOptions};
 use crate::sim::course::{Course, Footprint};
 use crate::sim::driver::PurePursuit;
 use crate::sim::maneuver::Signal;
-use serde::Serialize;
 
 /// The most steps a fixed-step (Euler, RK4) run may take: duration / step.
 pub const MAX_FIXED_STEPS: f64 = 1.0e7;
 
 /// The most rows a run may record: duration / (step × record_every).
 pub const MAX_ROWS: f64 = 2.0e6;
-
-/// The integration method.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Method {
-    /// Explicit Euler, fixed step.
-    Euler,
-    /// Classic RK4, fixed step.
-    Rk4,
-    /// Adaptive Dormand–Prince 5(4) with dense output.
-    Dopri5,
-}
-
-impl Method {
-    /// Parses `euler`, `rk4`, `dopri5`.
-    pub fn parse(s: &str) -> Option<Self> {
-        match s {
-            "euler" => Some(Method::Euler),
-            "rk4" => Some(Method::Rk4),
-            "dopri5" => Some(Method::Dopri5),
-            _ => None,
-        }
-    }
-}
 
 /// Solver and recording settings.
 #[derive(Debug, Clone, Copy, PartialEq)]

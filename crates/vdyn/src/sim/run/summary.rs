@@ -1,9 +1,8 @@
 //! The summary of a run: peaks, final values, gains, path errors, cones and warnings.
 
 use super::Method;
-use super::recording::Layout;
-use crate::models::Arithmetic;
-use crate::sim::course::Course;
+use crate::models::{Arithmetic, StandardOutputs};
+use crate::sim::course::{Course, Path};
 use crate::sim::loads::WheelLoads;
 use serde::Serialize;
 use std::f64::consts::FRAC_PI_2;
@@ -212,84 +211,163 @@ pub struct Summary {
     pub warnings: Vec<Warning>,
 }
 
-#[allow(clippy::too_many_arguments)]
-pub(super) fn summarise<M: WheelLoads>(
-    model: &M,
-    layout: Layout,
-    rows: &[Vec<f64>],
-    course: Option<&Course>,
-    method: Method,
-    stop_reason: StopReason,
-    steps: usize,
-    gravity: f64,
-) -> Summary {
-    let (ci_x, ci_y, ci_v, ci_r, ci_ay, ci_d) =
-        (layout.cg_x(), layout.cg_y(), layout.speed(), layout.yaw_rate(), layout.lat_accel(), layout.steer());
-    let peak = |i: usize| rows.iter().map(|r| r[i].abs()).fold(0.0, f64::max);
-    // An empty run (a fault before the first row) reports zeros.
-    let last = rows.last();
-    let get = |i: usize| last.map_or(0.0, |r| r[i]);
-    let delta = get(ci_d);
-    // Below 0.05° the ratio is noise (e.g. after a lane change), so it is left out.
-    let gain = |num: f64| if delta.abs() > 1e-3 { Some(num / delta) } else { None };
-    let distance = rows
-        .windows(2)
-        .map(|w| ((w[1][ci_x] - w[0][ci_x]).powi(2) + (w[1][ci_y] - w[0][ci_y]).powi(2)).sqrt())
-        .sum();
-    let (max_err, rms_err) = match course {
-        Some(c) => {
-            let mut hint = 0;
-            let errs: Vec<f64> = rows
-                .iter()
-                .map(|r| {
-                    let (p, h) = c.reference.project_near([r[ci_x], r[ci_y]], hint, 20.0);
-                    hint = h;
-                    p.lateral
-                })
-                .collect();
-            let max = errs.iter().map(|e| e.abs()).fold(0.0, f64::max);
-            let rms = (errs.iter().map(|e| e * e).sum::<f64>() / errs.len().max(1) as f64).sqrt();
-            (Some(max), Some(rms))
+/// The summary's channels, accumulated row by row while the run records: peaks, the distance,
+/// the path errors, the first wheel lift and jackknife, and the last row's values, each from the
+/// typed outputs ([`StandardOutputs`]) and normal loads of the recorded state.
+///
+/// The first row with a non-finite value keeps a copy of the tally before it: a run that stops
+/// on a numerical fault drops the rows from there on, and its summary is of the rows it keeps.
+#[derive(Debug, Clone, Default)]
+pub(super) struct Tally {
+    /// Largest |lateral acceleration| [m/s²].
+    peak_lat_accel: f64,
+    /// Largest |yaw rate| [rad/s].
+    peak_yaw_rate: f64,
+    /// Σ of the CG's straight segments between consecutive rows [m].
+    distance: f64,
+    /// The CG of the last row [m].
+    last_cg: Option<[f64; 2]>,
+    /// The last row: t [s], yaw rate [rad/s], lateral acceleration [m/s²], speed [m/s], front
+    /// road-wheel angle [rad].
+    last: Option<Finals>,
+    /// Path errors against the reference path (driver runs).
+    path: Option<PathErrors>,
+    /// The first recorded time with a normal load ≤ 0 [s].
+    lift_time: Option<f64>,
+    /// The first recorded (time [s], hitch angle [rad]) with |hitch angle| ≥ 90°.
+    jackknife: Option<(f64, f64)>,
+    /// The tally before the first row with a non-finite value.
+    before_non_finite: Option<Box<Tally>>,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Finals {
+    time: f64,
+    yaw_rate: f64,
+    lat_accel: f64,
+    speed: f64,
+    steer: f64,
+}
+
+/// The lateral distances of the recorded CG from the reference path: the largest, and Σ e² over
+/// the rows for the RMS.
+#[derive(Debug, Clone, Copy, Default)]
+struct PathErrors {
+    hint: usize,
+    max: f64,
+    sum_sq: f64,
+    rows: usize,
+}
+
+impl Tally {
+    /// A tally for a run whose path errors are measured against `reference` (driver runs).
+    pub(super) fn new(reference: Option<&Path>) -> Tally {
+        Tally { path: reference.map(|_| PathErrors::default()), ..Tally::default() }
+    }
+
+    /// Adds the row recorded at `t` with the outputs `o` and the normal loads `loads`; `row` is
+    /// the whole recorded row, checked for non-finite values.
+    pub(super) fn add(
+        &mut self,
+        t: f64,
+        o: &StandardOutputs,
+        loads: Option<[f64; 4]>,
+        row: &[f64],
+        reference: Option<&Path>,
+    ) {
+        if self.before_non_finite.is_none() && row.iter().any(|v| !v.is_finite()) {
+            self.before_non_finite = Some(Box::new(self.clone()));
         }
-        None => (None, None),
-    };
-    let cones_hit = course.map_or(0, Course::cones_hit);
-    let mut warnings = Vec::new();
-    if cones_hit > 0 {
-        warnings.push(Warning::ConesHit { count: cones_hit });
+        self.peak_lat_accel = self.peak_lat_accel.max(o.lat_accel.abs());
+        self.peak_yaw_rate = self.peak_yaw_rate.max(o.yaw_rate.abs());
+        if let Some([x, y]) = self.last_cg {
+            self.distance += ((o.cg_x - x).powi(2) + (o.cg_y - y).powi(2)).sqrt();
+        }
+        self.last_cg = Some([o.cg_x, o.cg_y]);
+        self.last = Some(Finals {
+            time: t,
+            yaw_rate: o.yaw_rate,
+            lat_accel: o.lat_accel,
+            speed: o.speed,
+            steer: o.steer,
+        });
+        if let (Some(p), Some(reference)) = (self.path.as_mut(), reference) {
+            let (projection, hint) = reference.project_near([o.cg_x, o.cg_y], p.hint, 20.0);
+            p.hint = hint;
+            p.max = p.max.max(projection.lateral.abs());
+            p.sum_sq += projection.lateral * projection.lateral;
+            p.rows += 1;
+        }
+        if self.lift_time.is_none() && loads.is_some_and(|f| f.iter().any(|f| *f <= 0.0)) {
+            self.lift_time = Some(t);
+        }
+        if self.jackknife.is_none() {
+            self.jackknife = o.hitch_angle.filter(|a| a.abs() >= FRAC_PI_2).map(|a| (t, a));
+        }
     }
-    let lifted = layout.wheel_loads.and_then(|i| rows.iter().find(|r| r[i..i + 4].iter().any(|f| *f <= 0.0)));
-    if let Some(r) = lifted {
-        warnings.push(Warning::WheelLift { time: r[0] });
+
+    /// The tally of the rows a faulted run keeps: those before the first non-finite one.
+    pub(super) fn up_to_non_finite(self) -> Tally {
+        match self.before_non_finite {
+            Some(before) => *before,
+            None => self,
+        }
     }
-    let jackknifed = layout
-        .hitch
-        .and_then(|i| rows.iter().find_map(|r| (r[i].abs() >= FRAC_PI_2).then_some((r[0], r[i]))));
-    if let Some((time, angle)) = jackknifed {
-        warnings.push(Warning::Jackknife { angle, time });
-    }
-    let peak_ay = peak(ci_ay);
-    if peak_ay > 1.2 * gravity {
-        warnings.push(Warning::LateralAcceleration { peak_g: peak_ay / gravity, model: model.info().name });
-    }
-    Summary {
-        model: model.info().name,
-        integrator: method,
-        arithmetic: model.arithmetic(),
-        end_time_s: get(0),
-        stop_reason,
-        peak_lat_accel_mps2: peak_ay,
-        peak_lat_accel_g: peak_ay / gravity,
-        peak_yaw_rate_radps: peak(ci_r),
-        yaw_rate_gain_per_s: gain(get(ci_r)),
-        lat_accel_gain_mps2_per_rad: gain(get(ci_ay)),
-        final_speed_mps: get(ci_v),
-        distance_m: distance,
-        cones_hit,
-        cones_total: course.map_or(0, |c| c.cones.len()),
-        max_path_error_m: max_err,
-        rms_path_error_m: rms_err,
-        steps,
-        warnings,
+
+    /// The summary of the rows tallied, with the course after the run.
+    pub(super) fn summary<M: WheelLoads>(
+        &self,
+        model: &M,
+        course: Option<&Course>,
+        method: Method,
+        stop_reason: StopReason,
+        steps: usize,
+        gravity: f64,
+    ) -> Summary {
+        // A run without a finite row (a fault at t = 0) has no final values: they read zero.
+        let last =
+            self.last.unwrap_or(Finals { time: 0.0, yaw_rate: 0.0, lat_accel: 0.0, speed: 0.0, steer: 0.0 });
+        // Below 0.05° the ratio is noise (e.g. after a lane change), so it is left out.
+        let gain = |num: f64| if last.steer.abs() > 1e-3 { Some(num / last.steer) } else { None };
+        let (max_err, rms_err) = match self.path {
+            Some(p) => (Some(p.max), Some((p.sum_sq / p.rows.max(1) as f64).sqrt())),
+            None => (None, None),
+        };
+        let cones_hit = course.map_or(0, Course::cones_hit);
+        let mut warnings = Vec::new();
+        if cones_hit > 0 {
+            warnings.push(Warning::ConesHit { count: cones_hit });
+        }
+        if let Some(time) = self.lift_time {
+            warnings.push(Warning::WheelLift { time });
+        }
+        if let Some((time, angle)) = self.jackknife {
+            warnings.push(Warning::Jackknife { angle, time });
+        }
+        let peak_ay = self.peak_lat_accel;
+        if peak_ay > 1.2 * gravity {
+            warnings
+                .push(Warning::LateralAcceleration { peak_g: peak_ay / gravity, model: model.info().name });
+        }
+        Summary {
+            model: model.info().name,
+            integrator: method,
+            arithmetic: model.arithmetic(),
+            end_time_s: last.time,
+            stop_reason,
+            peak_lat_accel_mps2: peak_ay,
+            peak_lat_accel_g: peak_ay / gravity,
+            peak_yaw_rate_radps: self.peak_yaw_rate,
+            yaw_rate_gain_per_s: gain(last.yaw_rate),
+            lat_accel_gain_mps2_per_rad: gain(last.lat_accel),
+            final_speed_mps: last.speed,
+            distance_m: self.distance,
+            cones_hit,
+            cones_total: course.map_or(0, |c| c.cones.len()),
+            max_path_error_m: max_err,
+            rms_path_error_m: rms_err,
+            steps,
+            warnings,
+        }
     }
 }

@@ -2,7 +2,7 @@
 
 use super::*;
 use crate::models::{InputRole, ModelInfo, Signal as Sig, StandardOutputs, VehicleModel};
-use crate::sim::course::Path;
+use crate::sim::course::{Course, Path};
 use crate::sim::driver::PurePursuit;
 use crate::sim::maneuver::Signal;
 
@@ -342,4 +342,60 @@ fn a_blow_up_stops_with_the_state_name_near_the_closed_form_time() {
         let text = err.to_string();
         assert!(text.contains("`wild`") && text.contains("wild = "), "{text}");
     }
+}
+
+/// The summary's peaks, distance and final values recomputed from the recorded table, by column
+/// name: the oracle of the summary tallied while recording.
+fn summary_from_rows(run: &Recorded) -> [f64; 5] {
+    let col = |name: &str| run.column(name).unwrap();
+    let (x, y, ay, r, v) = (col("cg_x"), col("cg_y"), col("lat_accel"), col("yaw_rate_out"), col("speed"));
+    let peak = |i: usize| run.rows.iter().map(|row| row[i].abs()).fold(0.0, f64::max);
+    let distance = run.rows.windows(2).map(|w| (w[1][x] - w[0][x]).hypot(w[1][y] - w[0][y])).sum::<f64>();
+    let last = run.rows.last().unwrap();
+    [peak(ay), peak(r), distance, last[0], last[v]]
+}
+
+#[test]
+fn the_summary_tallied_while_recording_is_the_summary_of_the_rows() {
+    // A driver run on a circle (path errors) with every integrator, and open-loop steering.
+    let course = Course::path_only("circle", Path::circle(30.0, true, 4000).unwrap());
+    let steer = Signal::Step { start: 0.1, amplitude: 0.05, rise_time: 0.2 };
+    for method in [Method::Euler, Method::Rk4, Method::Dopri5] {
+        for control in [
+            Control::Driver { driver: driver_for(8.0), course: Box::new(course.clone()) },
+            Control::OpenLoop { steer: Some(steer.clone()), accel: None },
+        ] {
+            let run = simulate(&M, [-M.b, 0.0, 0.0, 8.0, 0.0], &spec(control, 4.0, method), 9.81).unwrap();
+            let [ay, r, distance, t, v] = summary_from_rows(&run);
+            let s = &run.summary;
+            assert_eq!(
+                [s.peak_lat_accel_mps2, s.peak_yaw_rate_radps, s.end_time_s, s.final_speed_mps],
+                [ay, r, t, v]
+            );
+            assert!(
+                (distance - s.distance_m).abs() < 1e-12 * distance,
+                "{method}: {distance} vs {}",
+                s.distance_m
+            );
+            // At 8 m/s for 4 s the CG travels about 32 m: the distance is the path's, not zero.
+            assert!((distance - 32.0).abs() < 0.5, "{method}: {distance}");
+            let steer_col = run.column("steer_angle").unwrap();
+            let last = run.rows.last().unwrap();
+            assert_eq!(
+                run.summary.yaw_rate_gain_per_s,
+                Some(last[run.column("yaw_rate_out").unwrap()] / last[steer_col])
+            );
+            if run.course.is_some() {
+                let (max, rms) =
+                    (run.summary.max_path_error_m.unwrap(), run.summary.rms_path_error_m.unwrap());
+                assert!(max >= rms && rms > 0.0, "{method}: max {max}, rms {rms}");
+            }
+        }
+    }
+    // A run that stops on a numerical fault: the summary is of the rows it keeps.
+    let diverged = simulate(&Riccati, [1.0, 2.0], &spec(Control::Raw(vec![0.0]), 2.0, Method::Rk4), 9.81);
+    let Err(SimError::Diverged(d)) = diverged else { panic!("expected Diverged") };
+    let last = d.partial.rows.last().unwrap();
+    assert_eq!(d.partial.summary.end_time_s, last[0]);
+    assert_eq!(d.partial.summary.final_speed_mps, last[d.partial.column("speed").unwrap()]);
 }
