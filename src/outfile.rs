@@ -30,8 +30,6 @@
 //! recorded up to the fault (they are complete lines), and then return its error: the file then holds
 //! exactly the valid part of the run and the exit code is non-zero.
 
-#![allow(dead_code, reason = "shared helper: not every function is used by every subcommand yet")]
-
 use anyhow::{Context, Result, bail};
 use std::fs::File;
 use std::io::{self, BufWriter, Write};
@@ -133,11 +131,6 @@ impl Output {
                 option: option.to_string(),
             },
         })
-    }
-
-    /// True when this output is standard output.
-    pub fn is_stdout(&self) -> bool {
-        matches!(self.sink, Sink::Stdout(_))
     }
 
     /// Flushes everything and, for a file, moves it into place (replacing an existing file in one
