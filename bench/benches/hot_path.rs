@@ -17,7 +17,7 @@ use vdyn::models::{
 };
 use vdyn::models::{rigid6::RigidBody6, st::SingleTrack, std_drift::SingleTrackDrift};
 use vdyn::sim::job::run_kind;
-use vdyn::sim::run::{Control, Method, RunSpec, Solver, StopEvents, simulate};
+use vdyn::sim::run::{Control, Method, RunSpec, SolverSettings, StopEvents, simulate};
 use vdyn::sim::scenario::Initial;
 use vdyn::sweep::{Sampling, SweepPlan, Target, Variation};
 
@@ -311,7 +311,7 @@ fn runs(c: &mut Criterion) {
     });
     // The whole simulation engine (input handling, finiteness checks, recording every 100 steps).
     let spec = RunSpec {
-        solver: Solver { method: Method::Rk4, step: STEP, record_every: 100, ..Solver::default() },
+        solver: SolverSettings { method: Method::Rk4, step: STEP, record_every: 100, ..SolverSettings::default() },
         duration: DURATION,
         stop: StopEvents::default(),
         control: Control::Raw(INPUT.to_vec()),
@@ -349,7 +349,7 @@ fn sweep(c: &mut Criterion) {
     )
     .expect("plan");
     let spec = RunSpec {
-        solver: Solver { method: Method::Rk4, step: STEP, record_every: 100, ..Solver::default() },
+        solver: SolverSettings { method: Method::Rk4, step: STEP, record_every: 100, ..SolverSettings::default() },
         duration: DURATION,
         stop: StopEvents::default(),
         control: Control::Raw(INPUT.to_vec()),
@@ -363,7 +363,7 @@ fn sweep(c: &mut Criterion) {
                 .map(|i| {
                     let values = plan.values(i);
                     let vehicle = v.with_parameter("mass", values[1]).expect("mass");
-                    let initial = Initial::Init([0.0, 0.0, 0.0, values[0], 0.0, 0.0, 0.0]);
+                    let initial = Initial::Core([0.0, 0.0, 0.0, values[0], 0.0, 0.0, 0.0]);
                     let run =
                         run_kind(vdyn::models::ModelKind::St, &vehicle, &initial, &spec, G).expect("run");
                     run.rows.len()

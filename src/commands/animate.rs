@@ -112,7 +112,7 @@ pub fn course_of(rec: &vdyn::sim::Recorded) -> Result<Option<Course>> {
 pub fn run_file_text(
     rec: &vdyn::sim::Recorded,
     vehicle: &Vehicle,
-    solver: &vdyn::sim::Solver,
+    solver: &vdyn::sim::SolverSettings,
     gravity: f64,
 ) -> Result<String> {
     let meta = vdyn::sim::RunMetadata::of_run(rec, vehicle, solver, gravity);

@@ -6,7 +6,7 @@ use anyhow::{Result, bail};
 use clap::Args;
 use serde::Serialize;
 use vdyn::models::constraints::InputLimits;
-use vdyn::models::{ModelInfo, ModelKind, Signal, VehicleModel, derivative_dyn, init_dyn};
+use vdyn::models::{Channel, ModelInfo, ModelKind, VehicleModel, derivative_dyn, init_dyn};
 use vdyn::units::Dimension;
 use vdyn::{Vehicle, with_model};
 
@@ -57,14 +57,14 @@ pub struct DerivativeArgs {
     pub gravity: crate::args::GravityArg,
 }
 
-const CORE: [Signal; 7] = [
-    Signal { name: "x", unit: "m", description: "" },
-    Signal { name: "y", unit: "m", description: "" },
-    Signal { name: "steer", unit: "rad", description: "" },
-    Signal { name: "v", unit: "m/s", description: "" },
-    Signal { name: "yaw", unit: "rad", description: "" },
-    Signal { name: "yaw_rate", unit: "rad/s", description: "" },
-    Signal { name: "slip", unit: "rad", description: "" },
+const CORE: [Channel; 7] = [
+    Channel { name: "x", unit: "m", description: "" },
+    Channel { name: "y", unit: "m", description: "" },
+    Channel { name: "steer", unit: "rad", description: "" },
+    Channel { name: "v", unit: "m/s", description: "" },
+    Channel { name: "yaw", unit: "rad", description: "" },
+    Channel { name: "yaw_rate", unit: "rad/s", description: "" },
+    Channel { name: "slip", unit: "rad", description: "" },
 ];
 
 fn dimension(unit: &str) -> Dimension {
@@ -95,12 +95,18 @@ fn rate_unit(unit: &str) -> String {
     }
 }
 
-fn names(s: &[Signal]) -> String {
+fn names(s: &[Channel]) -> String {
     s.iter().map(|s| s.name).collect::<Vec<_>>().join(", ")
 }
 
 /// Parses a comma-separated vector whose components have the units of `signals`.
-fn parse_signals(edge: &Edge, option: &str, text: &str, model: &str, signals: &[Signal]) -> Result<Vec<f64>> {
+fn parse_signals(
+    edge: &Edge,
+    option: &str,
+    text: &str,
+    model: &str,
+    signals: &[Channel],
+) -> Result<Vec<f64>> {
     let parts: Vec<&str> = text.split(',').collect();
     if parts.len() != signals.len() {
         bail!(

@@ -4,7 +4,7 @@ use crate::output::{Table, print, print_json, print_json_warned};
 use anyhow::Result;
 use clap::{Args, Subcommand};
 use serde::Serialize;
-use vdyn::models::{ModelInfo, ModelKind, Signal};
+use vdyn::models::{Channel, ModelInfo, ModelKind};
 
 /// The long `--help` text (set on the subcommand in `main.rs`).
 pub const LONG_ABOUT: &str = "List the vehicle models with their state and input names in order, or show \
@@ -52,7 +52,7 @@ struct ModelJson {
     inputs: Vec<SignalJson>,
 }
 
-fn signals(s: &[Signal]) -> Vec<SignalJson> {
+fn signals(s: &[Channel]) -> Vec<SignalJson> {
     s.iter().map(|s| SignalJson { name: s.name, unit: s.unit, description: s.description }).collect()
 }
 
@@ -68,7 +68,7 @@ fn to_json(i: &ModelInfo) -> ModelJson {
     }
 }
 
-fn names_units(s: &[Signal]) -> String {
+fn names_units(s: &[Channel]) -> String {
     s.iter().map(|s| format!("{} [{}]", s.name, s.unit)).collect::<Vec<_>>().join(", ")
 }
 

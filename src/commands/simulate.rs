@@ -10,7 +10,8 @@ use std::path::{Path, PathBuf};
 use vdyn::models::ModelKind;
 use vdyn::sim::job::{JobError, Prepared, load_scenario, run_kind, run_warnings};
 use vdyn::sim::{
-    CORE_DIMENSIONS, Control, Initial, Method, Recorded, RunSpec, SimError, Solver, StopEvents, Warning,
+    CORE_DIMENSIONS, Control, Initial, Method, Recorded, RunSpec, SimError, SolverSettings, StopEvents,
+    Warning,
 };
 use vdyn::units::{Dimension, parse_any, parse_quantity};
 
@@ -137,7 +138,7 @@ fn flag_form(a: &RunFlags, edge: &Edge) -> Result<(vdyn::Vehicle, Prepared)> {
             let v = parse_components("--init", t, &CORE_DIMENSIONS.map(Some), edge)?;
             let mut core = [0.0; 7];
             core.copy_from_slice(&v);
-            Initial::Init(core)
+            Initial::Core(core)
         }
         (None, Some(t)) => {
             let dims: Vec<_> = info.states.iter().map(|s| s.dimension()).collect();
@@ -168,7 +169,7 @@ fn flag_form(a: &RunFlags, edge: &Edge) -> Result<(vdyn::Vehicle, Prepared)> {
         Dimension::Time,
     )?;
     let spec = RunSpec {
-        solver: Solver::default(),
+        solver: SolverSettings::default(),
         duration,
         stop: StopEvents::default(),
         control: Control::Raw(inputs),

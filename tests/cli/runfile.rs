@@ -66,13 +66,13 @@ fn simulate_writes_a_run_file_the_library_reads_back_bit_for_bit() {
     // The same run in-process: the file holds its numbers to the bit.
     let vehicle = vdyn::Vehicle::preset("bmw-320i").unwrap();
     let spec = vdyn::sim::RunSpec {
-        solver: vdyn::sim::Solver { step: 0.005, ..Default::default() },
+        solver: vdyn::sim::SolverSettings { step: 0.005, ..Default::default() },
         duration: 1.0,
         stop: Default::default(),
         control: vdyn::sim::Control::Raw(vec![0.05, 0.5]),
         footprint: None,
     };
-    let initial = vdyn::sim::Initial::Init([0.0, 0.0, 0.0, 20.0, 0.0, 0.0, 0.0]);
+    let initial = vdyn::sim::Initial::Core([0.0, 0.0, 0.0, 20.0, 0.0, 0.0, 0.0]);
     let rec = vdyn::sim::job::run_kind(vdyn::models::ModelKind::St, &vehicle, &initial, &spec, 9.81).unwrap();
     assert_eq!(file.columns, rec.columns);
     assert_eq!(file.rows.len(), rec.rows.len());

@@ -398,7 +398,7 @@ fn arithmetic_flag_and_key_choose_the_models_rounding() {
     // differ from them in rounding only.
     use vdyn::models::{Arithmetic, ModelKind};
     use vdyn::sim::job::run_kind;
-    use vdyn::sim::{Control, Initial, RunSpec, Solver, StopEvents};
+    use vdyn::sim::{Control, Initial, RunSpec, SolverSettings, StopEvents};
     let flags = |arithmetic: Option<&str>| {
         let csv = tmp(&format!("arith-{}.csv", arithmetic.unwrap_or("default")));
         let mut args =
@@ -417,14 +417,14 @@ fn arithmetic_flag_and_key_choose_the_models_rounding() {
     };
     let library = |arithmetic: Arithmetic| {
         let spec = RunSpec {
-            solver: Solver { record_every: 100, arithmetic, ..Solver::default() },
+            solver: SolverSettings { record_every: 100, arithmetic, ..SolverSettings::default() },
             duration: 0.5,
             stop: StopEvents::default(),
             control: Control::Raw(vec![0.05, 0.5]),
             footprint: None,
         };
         let vehicle = vdyn::Vehicle::preset("bmw-320i").unwrap();
-        let initial = Initial::Init([0.0, 0.0, 0.02, 15.0, 0.0, 0.0, 0.0]);
+        let initial = Initial::Core([0.0, 0.0, 0.02, 15.0, 0.0, 0.0, 0.0]);
         run_kind(ModelKind::Mb, &vehicle, &initial, &spec, 9.81).unwrap().rows
     };
     let (name, parity) = flags(Some("parity"));

@@ -416,7 +416,7 @@ fn read_vector(
     Ok(())
 }
 
-fn signal_names(signals: &[vdyn::models::Signal]) -> String {
+fn signal_names(signals: &[vdyn::models::Channel]) -> String {
     signals.iter().map(|s| s.name).collect::<Vec<_>>().join(", ")
 }
 

@@ -6,18 +6,18 @@ use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::PyString;
 use vdyn::UnitContext;
-use vdyn::models::Signal;
+use vdyn::models::Channel;
 use vdyn::units::{Dimension, parse_quantity};
 
 /// CommonRoad's core state, for unit parsing.
-pub const CORE: [Signal; 7] = [
-    Signal { name: "x", unit: "m", description: "" },
-    Signal { name: "y", unit: "m", description: "" },
-    Signal { name: "steer", unit: "rad", description: "" },
-    Signal { name: "v", unit: "m/s", description: "" },
-    Signal { name: "yaw", unit: "rad", description: "" },
-    Signal { name: "yaw_rate", unit: "rad/s", description: "" },
-    Signal { name: "slip", unit: "rad", description: "" },
+pub const CORE: [Channel; 7] = [
+    Channel { name: "x", unit: "m", description: "" },
+    Channel { name: "y", unit: "m", description: "" },
+    Channel { name: "steer", unit: "rad", description: "" },
+    Channel { name: "v", unit: "m/s", description: "" },
+    Channel { name: "yaw", unit: "rad", description: "" },
+    Channel { name: "yaw_rate", unit: "rad/s", description: "" },
+    Channel { name: "slip", unit: "rad", description: "" },
 ];
 
 /// A number, or a string with a unit of `dimension` (SI result). `what` names the value in errors.
@@ -37,7 +37,7 @@ pub fn quantity(value: &Bound<'_, PyAny>, dimension: Option<Dimension>, what: &s
 /// A vector in the order of `signals`, each component a number or a string in its unit.
 pub fn vector_with_units(
     obj: &Bound<'_, PyAny>,
-    signals: &[Signal],
+    signals: &[Channel],
     what: &str,
     model: &str,
 ) -> PyResult<Vec<f64>> {

@@ -21,7 +21,7 @@ mod vehicle;
 
 use convert::{array1, vector_with_units};
 use pyo3::types::{PyDict, PyList};
-use vdyn::models::{AnyModel, Arithmetic, ModelKind, Signal};
+use vdyn::models::{AnyModel, Arithmetic, Channel, ModelKind};
 
 /// The model named `name`, or a `ModelError` listing the models.
 fn model_kind(name: &str) -> PyResult<ModelKind> {
@@ -55,7 +55,7 @@ fn build_model(
     Ok(model)
 }
 
-fn signals<'py>(py: Python<'py>, signals: &[Signal]) -> PyResult<Bound<'py, PyList>> {
+fn signals<'py>(py: Python<'py>, signals: &[Channel]) -> PyResult<Bound<'py, PyList>> {
     let list = PyList::empty(py);
     for s in signals {
         let d = PyDict::new(py);

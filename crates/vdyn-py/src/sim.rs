@@ -10,7 +10,7 @@ use pyo3::types::PyDict;
 use std::path::{Path, PathBuf};
 use vdyn::Vehicle;
 use vdyn::sim::job::{self, JobError};
-use vdyn::sim::{Recorded, Scenario, SimError, Solver};
+use vdyn::sim::{Recorded, Scenario, SimError, SolverSettings};
 
 /// The origin that names the keyword form in error messages.
 const KEYWORDS: &str = "simulate keywords";
@@ -28,7 +28,7 @@ const KEYWORDS: &str = "simulate keywords";
 pub struct PyRun {
     rec: Recorded,
     vehicle: Vehicle,
-    solver: Solver,
+    solver: SolverSettings,
     gravity: f64,
     states: usize,
 }

@@ -484,7 +484,7 @@ impl Sweep {
         .map_err(JobError::from)?
         .map_err(JobError::from)?;
         let core = match &prepared.initial {
-            Initial::Init(c) => Some(*c),
+            Initial::Core(c) => Some(*c),
             Initial::State(_) => None,
         };
         let mut sweep = Sweep {
@@ -524,9 +524,10 @@ impl Sweep {
         };
         let target = Target::parse(name)?;
         let info = &self.info;
-        let names =
-            |signals: &[crate::models::Signal]| signals.iter().map(|s| s.name).collect::<Vec<_>>().join(", ");
-        let hint = |word: &str, signals: &[crate::models::Signal]| {
+        let names = |signals: &[crate::models::Channel]| {
+            signals.iter().map(|s| s.name).collect::<Vec<_>>().join(", ")
+        };
+        let hint = |word: &str, signals: &[crate::models::Channel]| {
             crate::suggest::did_you_mean(word, signals.iter().map(|s| s.name))
                 .map(|c| format!(", did you mean `{c}`?"))
                 .unwrap_or_default()
@@ -639,7 +640,7 @@ impl Sweep {
         }
         let mut state = match core {
             Some(c) if core_changed => crate::with_model!(self.prepared.kind, &vehicle, |model| {
-                initial_state(&model, &Initial::Init(c)).map(|x| AsRef::<[f64]>::as_ref(&x).to_vec())
+                initial_state(&model, &Initial::Core(c)).map(|x| AsRef::<[f64]>::as_ref(&x).to_vec())
             })??,
             _ => self.state0.clone(),
         };

@@ -25,29 +25,29 @@
 use super::constraints::InputLimits;
 use super::longitudinal::{Demand, Grade, stick_slip};
 use super::{
-    Gear, InputRole, LowSpeed, ModelError, ModelInfo, ModelOptions, Signal, StandardOutputs, VehicleModel,
+    Channel, Gear, InputRole, LowSpeed, ModelError, ModelInfo, ModelOptions, StandardOutputs, VehicleModel,
 };
 use crate::Vehicle;
 use crate::math::pow2;
 
-pub(crate) const X: Signal =
-    Signal { name: "x", unit: "m", description: "earth x (east) of the reference point" };
-pub(crate) const Y: Signal =
-    Signal { name: "y", unit: "m", description: "earth y (north) of the reference point" };
-pub(crate) const STEER: Signal =
-    Signal { name: "steer", unit: "rad", description: "front road-wheel steering angle δ, positive left" };
-pub(crate) const YAW: Signal =
-    Signal { name: "yaw", unit: "rad", description: "yaw angle ψ from earth x, counter-clockwise" };
-pub(crate) const YAW_RATE: Signal =
-    Signal { name: "yaw_rate", unit: "rad/s", description: "yaw rate ψ̇, positive counter-clockwise" };
-pub(crate) const SLIP: Signal = Signal {
+pub(crate) const X: Channel =
+    Channel { name: "x", unit: "m", description: "earth x (east) of the reference point" };
+pub(crate) const Y: Channel =
+    Channel { name: "y", unit: "m", description: "earth y (north) of the reference point" };
+pub(crate) const STEER: Channel =
+    Channel { name: "steer", unit: "rad", description: "front road-wheel steering angle δ, positive left" };
+pub(crate) const YAW: Channel =
+    Channel { name: "yaw", unit: "rad", description: "yaw angle ψ from earth x, counter-clockwise" };
+pub(crate) const YAW_RATE: Channel =
+    Channel { name: "yaw_rate", unit: "rad/s", description: "yaw rate ψ̇, positive counter-clockwise" };
+pub(crate) const SLIP: Channel = Channel {
     name: "slip",
     unit: "rad",
     description: "CG slip angle β of the velocity from body x, positive left",
 };
-pub(crate) const INPUTS: [Signal; 2] = [
-    Signal { name: "steer_rate", unit: "rad/s", description: "steering angle velocity v_δ, positive left" },
-    Signal {
+pub(crate) const INPUTS: [Channel; 2] = [
+    Channel { name: "steer_rate", unit: "rad/s", description: "steering angle velocity v_δ, positive left" },
+    Channel {
         name: "accel",
         unit: "m/s^2",
         description: "longitudinal demand: positive drives in the selected gear, negative brakes (CommonRoad low speed: the acceleration, positive forward)",
@@ -65,7 +65,7 @@ pub static INFO: ModelInfo = ModelInfo {
         X,
         Y,
         STEER,
-        Signal { name: "v", unit: "m/s", description: "speed of the rear axle along the heading" },
+        Channel { name: "v", unit: "m/s", description: "speed of the rear axle along the heading" },
         YAW,
     ],
     inputs: &INPUTS,

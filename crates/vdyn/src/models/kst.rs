@@ -21,7 +21,7 @@ use super::ks::physical_accel;
 use super::ks::{INPUT_ROLES, INPUTS, STEER, X, Y, YAW};
 use super::longitudinal::Grade;
 use super::{
-    Gear, LowSpeed, ModelError, ModelInfo, ModelOptions, Signal, StandardOutputs, VehicleModel, need_group,
+    Channel, Gear, LowSpeed, ModelError, ModelInfo, ModelOptions, StandardOutputs, VehicleModel, need_group,
 };
 use crate::Vehicle;
 use std::f64::consts::FRAC_PI_2;
@@ -34,9 +34,9 @@ pub static INFO: ModelInfo = ModelInfo {
         X,
         Y,
         STEER,
-        Signal { name: "v", unit: "m/s", description: "speed of the tractor's rear axle along its heading" },
+        Channel { name: "v", unit: "m/s", description: "speed of the tractor's rear axle along its heading" },
         YAW,
-        Signal {
+        Channel {
             name: "hitch_angle",
             unit: "rad",
             description: "trailer heading minus tractor heading α, positive counter-clockwise",

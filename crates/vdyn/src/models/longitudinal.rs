@@ -55,8 +55,9 @@ use super::constraints::InputLimits;
 /// about 0.05 s instead of 0.02 s and shift the stopping point by Bτ²/2 ≈ 0.4 mm).
 pub const STICK_TIME: f64 = 0.01;
 
-/// CommonRoad's gravity constant [m/s²], which every model of the family uses.
-pub const G: f64 = crate::units::DEFAULT_GRAVITY;
+/// CommonRoad's gravity constant [m/s²], which every model of the family uses: the crate's one
+/// gravity constant, [`crate::units::DEFAULT_GRAVITY`], under its short name.
+pub(crate) const G: f64 = crate::units::DEFAULT_GRAVITY;
 
 /// A longitudinal demand resolved at a speed, per unit mass [m/s²].
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

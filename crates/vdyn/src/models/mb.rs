@@ -77,15 +77,15 @@ use super::longitudinal::{Demand, Grade, handover_weight};
 use super::st::G;
 use super::std_drift::{LOW_SPEED_BAND, RollingTrack, WHEEL_STICK_TIME};
 use super::{
-    Arithmetic, Gear, LowSpeed, ModelError, ModelInfo, ModelOptions, Signal, StandardOutputs, VehicleModel,
+    Arithmetic, Channel, Gear, LowSpeed, ModelError, ModelInfo, ModelOptions, StandardOutputs, VehicleModel,
     WithTires, need, need_group,
 };
 use crate::Vehicle;
 use crate::math::{Elementary, ElementaryExt, Identities, Platform};
 use crate::tire::{AnyTire, CommonRoadPac2002, TireModel};
 
-const fn s(name: &'static str, unit: &'static str, description: &'static str) -> Signal {
-    Signal { name, unit, description }
+const fn s(name: &'static str, unit: &'static str, description: &'static str) -> Channel {
+    Channel { name, unit, description }
 }
 
 /// The description of `mb`.
@@ -134,42 +134,104 @@ pub static INFO: ModelInfo = ModelInfo {
 /// tire model `T`: CommonRoad's PAC2002 by default (the presets), any [`TireModel`] otherwise
 /// ([`MultiBody::with_tires`]).
 #[derive(Debug, Clone, PartialEq)]
-#[allow(missing_docs)] // fields named by their CommonRoad symbols, documented in `Vehicle`
 pub struct MultiBody<T: TireModel = CommonRoadPac2002> {
+    /// Distance from the CG forward to the front axle [m] (CommonRoad `a`, Gillespie `b`); the
+    /// vehicle's `cg_to_front_axle`.
     pub a: f64,
+    /// Distance from the CG back to the rear axle [m] (CommonRoad `b`, Gillespie `c`); the
+    /// vehicle's `cg_to_rear_axle`.
     pub b: f64,
+    /// Total mass [kg] (CommonRoad `m`); the vehicle's `mass`.
     pub m: f64,
+    /// Yaw moment of inertia about the CG [kg·m²] (CommonRoad `I_z`); the vehicle's `yaw_inertia`.
     pub i_z: f64,
+    /// Effective (rolling) wheel radius [m] (CommonRoad `R_w`); the vehicle's `wheel_radius`.
     pub r_w: f64,
+    /// Track width, front [m] (CommonRoad `T_f`); the vehicle's `track_front`.
     pub t_f: f64,
+    /// Track width, rear [m] (CommonRoad `T_r`); the vehicle's `track_rear`.
     pub t_r: f64,
+    /// Sprung mass [kg] (`m_s`, SMASS); the vehicle's `multibody.sprung_mass`.
     pub m_s: f64,
+    /// Unsprung mass, front axle [kg] (`m_uf`, UMASSF); the vehicle's
+    /// `multibody.unsprung_mass_front`.
     pub m_uf: f64,
+    /// Unsprung mass, rear axle [kg] (`m_ur`, UMASSR); the vehicle's
+    /// `multibody.unsprung_mass_rear`.
     pub m_ur: f64,
+    /// Roll moment of inertia of the sprung mass [kg·m²] (`I_Phi_s`, IXS); the vehicle's
+    /// `multibody.sprung_roll_inertia`.
     pub i_phi_s: f64,
+    /// Pitch moment of inertia of the sprung mass [kg·m²] (`I_y_s`, IYS); the vehicle's
+    /// `multibody.sprung_pitch_inertia`.
     pub i_y_s: f64,
+    /// Product of inertia xz of the sprung mass [kg·m²] (`I_xz_s`, IXZ); the vehicle's
+    /// `multibody.sprung_xz_inertia`.
     pub i_xz_s: f64,
+    /// Suspension spring rate, front [N/m] (`K_sf`, KSF); the vehicle's
+    /// `multibody.suspension_spring_front`.
     pub k_sf: f64,
+    /// Suspension damping rate, front [N·s/m] (`K_sdf`, KSDF); the vehicle's
+    /// `multibody.suspension_damping_front`.
     pub k_sdf: f64,
+    /// Suspension spring rate, rear [N/m] (`K_sr`, KSR); the vehicle's
+    /// `multibody.suspension_spring_rear`.
     pub k_sr: f64,
+    /// Suspension damping rate, rear [N·s/m] (`K_sdr`, KSDR); the vehicle's
+    /// `multibody.suspension_damping_rear`.
     pub k_sdr: f64,
+    /// Lateral spring rate at the compliant pin joint between sprung and unsprung masses [N/m]
+    /// (`K_ras`, KRAS); the vehicle's `multibody.roll_pin_lateral_stiffness`.
     pub k_ras: f64,
+    /// Damping rate at the compliant pin joint [N·s/m] (`K_rad`, KRADP); the vehicle's
+    /// `multibody.roll_pin_lateral_damping`.
     pub k_rad: f64,
+    /// Auxiliary torsion roll stiffness per axle, front (normally negative) [N·m/rad] (`K_tsf`);
+    /// the vehicle's `multibody.aux_roll_stiffness_front`.
     pub k_tsf: f64,
+    /// Auxiliary torsion roll stiffness per axle, rear (normally negative) [N·m/rad] (`K_tsr`); the
+    /// vehicle's `multibody.aux_roll_stiffness_rear`.
     pub k_tsr: f64,
+    /// Vertical spring rate of a tire [N/m] (`K_zt`); the vehicle's
+    /// `multibody.tire_vertical_stiffness`.
     pub k_zt: f64,
+    /// Height of the roll axis above ground, front [m] (`h_raf`, HRAF); the vehicle's
+    /// `multibody.roll_axis_height_front`.
     pub h_raf: f64,
+    /// Height of the roll axis above ground, rear [m] (`h_rar`, HRAR); the vehicle's
+    /// `multibody.roll_axis_height_rear`.
     pub h_rar: f64,
+    /// Height of the sprung-mass CG above ground [m] (`h_s`, HS); the vehicle's
+    /// `multibody.sprung_cg_height`.
     pub h_s: f64,
+    /// Roll moment of inertia of the front unsprung mass [kg·m²] (`I_uf`, IXUF); the vehicle's
+    /// `multibody.unsprung_roll_inertia_front`.
     pub i_uf: f64,
+    /// Roll moment of inertia of the rear unsprung mass [kg·m²] (`I_ur`, IXUR); the vehicle's
+    /// `multibody.unsprung_roll_inertia_rear`.
     pub i_ur: f64,
+    /// Spin moment of inertia of one wheel [kg·m²] (`I_y_w`); the vehicle's
+    /// `multibody.wheel_spin_inertia`.
     pub i_y_w: f64,
+    /// Lateral compliance of tire, wheel and suspension, per tire [m/N] (`K_lt`, KLT); the
+    /// vehicle's `multibody.tire_lateral_compliance`.
     pub k_lt: f64,
+    /// Share of the brake torque on the front axle [-] (`T_sb`); the vehicle's
+    /// `multibody.brake_split_front`.
     pub t_sb: f64,
+    /// Share of the engine torque on the front axle [-] (`T_se`; 0 is rear-wheel drive); the
+    /// vehicle's `multibody.drive_split_front`.
     pub t_se: f64,
+    /// Roll-steer coefficient, front [rad/m] (`D_f`, DF); the vehicle's
+    /// `multibody.roll_steer_front`.
     pub d_f: f64,
+    /// Roll-steer coefficient, rear [rad/m] (`D_r`, DR); the vehicle's `multibody.roll_steer_rear`.
     pub d_r: f64,
+    /// Second-order roll-steer coefficient, front [-] (`E_f`, EF; zero in all presets); the
+    /// vehicle's `multibody.roll_steer_quadratic_front`.
     pub e_f: f64,
+    /// Second-order roll-steer coefficient, rear [-] (`E_r`, ER; zero in all presets); the
+    /// vehicle's `multibody.roll_steer_quadratic_rear`.
     pub e_r: f64,
     /// The tires [left front, right front, left rear, right rear], left and right where the
     /// wheels are in the model's axes (y left): the right ones carry the tire mirrored
@@ -179,6 +241,8 @@ pub struct MultiBody<T: TireModel = CommonRoadPac2002> {
     /// vehicle at low speed: the front tire's peak μ_x at its static load (CommonRoad's tire:
     /// p_dx1); unlimited for a tire without a friction limit.
     pub brake_friction: f64,
+    /// The steering and longitudinal input limits (the vehicle's `[steering]` and
+    /// `[longitudinal]`), applied as CommonRoad applies them.
     pub limits: InputLimits,
     /// How to evaluate the right-hand side ([`Arithmetic::Fast`] unless asked otherwise).
     pub arithmetic: Arithmetic,

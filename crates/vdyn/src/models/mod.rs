@@ -380,9 +380,11 @@ impl<const N: usize> StateVector for [f64; N] {
     }
 }
 
-/// One named state or input component.
+/// One named state or input component of a model (a channel of the recorded table: the CSV
+/// column of a state is its name, of an input `u_` and its name). Not to be confused with
+/// [`crate::sim::maneuver::Signal`], an input as a function of time.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Signal {
+pub struct Channel {
     /// Machine name (CSV header, `init.<name>` in sweeps), e.g. `yaw_rate`.
     pub name: &'static str,
     /// SI unit, e.g. `rad/s`.
@@ -391,8 +393,8 @@ pub struct Signal {
     pub description: &'static str,
 }
 
-impl Signal {
-    /// The dimension of the signal's SI unit (`m/s` is a velocity), so that a value given with a
+impl Channel {
+    /// The dimension of the channel's SI unit (`m/s` is a velocity), so that a value given with a
     /// unit (`60 km/h`) can be checked and converted; `None` for a unit vdyn does not name.
     pub fn dimension(&self) -> Option<crate::units::Dimension> {
         use crate::units::Dimension;
@@ -454,9 +456,9 @@ pub struct ModelInfo {
     /// One-line title.
     pub title: &'static str,
     /// The states, in model order.
-    pub states: &'static [Signal],
+    pub states: &'static [Channel],
     /// The inputs, in model order.
-    pub inputs: &'static [Signal],
+    pub inputs: &'static [Channel],
     /// What each input is, in the order of [`ModelInfo::inputs`]: how open-loop maneuvers and the
     /// driver reach the model, and each input's dimension.
     pub input_roles: &'static [InputRole],
@@ -815,14 +817,14 @@ macro_rules! with_model {
     }};
 }
 
-fn names_of(signals: &[Signal]) -> String {
+fn names_of(signals: &[Channel]) -> String {
     signals.iter().map(|s| s.name).collect::<Vec<_>>().join(", ")
 }
 
 fn to_array<V: StateVector>(
     info: &ModelInfo,
     what: &'static str,
-    signals: &[Signal],
+    signals: &[Channel],
     values: &[f64],
 ) -> Result<V, ModelError> {
     if values.len() != V::LEN {

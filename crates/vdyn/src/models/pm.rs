@@ -30,7 +30,7 @@
 
 use super::longitudinal::{Grade, STICK_TIME};
 use super::{
-    InputRole, LowSpeed, ModelError, ModelInfo, ModelOptions, Signal, StandardOutputs, VehicleModel,
+    Channel, InputRole, LowSpeed, ModelError, ModelInfo, ModelOptions, StandardOutputs, VehicleModel,
 };
 use crate::Vehicle;
 
@@ -42,14 +42,14 @@ pub static INFO: ModelInfo = ModelInfo {
     name: "pm",
     title: "point mass with friction-circle acceleration limit (CommonRoad PM)",
     states: &[
-        Signal { name: "x", unit: "m", description: "earth x (east) of the CG" },
-        Signal { name: "y", unit: "m", description: "earth y (north) of the CG" },
-        Signal { name: "vx", unit: "m/s", description: "earth-x velocity" },
-        Signal { name: "vy", unit: "m/s", description: "earth-y velocity" },
+        Channel { name: "x", unit: "m", description: "earth x (east) of the CG" },
+        Channel { name: "y", unit: "m", description: "earth y (north) of the CG" },
+        Channel { name: "vx", unit: "m/s", description: "earth-x velocity" },
+        Channel { name: "vy", unit: "m/s", description: "earth-y velocity" },
     ],
     inputs: &[
-        Signal { name: "ax", unit: "m/s^2", description: "earth-x acceleration" },
-        Signal { name: "ay", unit: "m/s^2", description: "earth-y acceleration" },
+        Channel { name: "ax", unit: "m/s^2", description: "earth-x acceleration" },
+        Channel { name: "ay", unit: "m/s^2", description: "earth-y acceleration" },
     ],
     input_roles: &[InputRole::EarthAccel, InputRole::EarthAccel],
     reference_point: "centre of gravity",

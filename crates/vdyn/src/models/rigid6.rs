@@ -24,13 +24,13 @@
 //! loads. [`TractionLimitedLaunch`] is the lecture's 1-DOF longitudinal example: no pitch, roll or
 //! yaw, ṗ_z = 0 and ḣ_y = 0 give the axle loads, and ṗ_x = μ W_driven the acceleration.
 
-use super::{InputRole, ModelError, ModelInfo, Signal, StandardOutputs, VehicleModel, need, need_group};
+use super::{Channel, InputRole, ModelError, ModelInfo, StandardOutputs, VehicleModel, need, need_group};
 use crate::Vehicle;
 use crate::frames::EulerZyx;
 use nalgebra::{Matrix2, Matrix3, Quaternion, UnitQuaternion, Vector2, Vector3};
 
-const fn s(name: &'static str, unit: &'static str, description: &'static str) -> Signal {
-    Signal { name, unit, description }
+const fn s(name: &'static str, unit: &'static str, description: &'static str) -> Channel {
+    Channel { name, unit, description }
 }
 
 /// The description of `rigid6`.

@@ -61,7 +61,7 @@ use super::ks::{
 };
 use super::longitudinal::{Demand, Grade, handover_weight, stick_slip};
 use super::{
-    Arithmetic, Gear, LowSpeed, ModelError, ModelInfo, ModelOptions, Signal, StandardOutputs, VehicleModel,
+    Arithmetic, Channel, Gear, LowSpeed, ModelError, ModelInfo, ModelOptions, StandardOutputs, VehicleModel,
     need, need_group,
 };
 use crate::Vehicle;
@@ -77,7 +77,7 @@ pub static INFO: ModelInfo = ModelInfo {
         X,
         Y,
         STEER,
-        Signal { name: "v", unit: "m/s", description: "speed of the CG (magnitude of its velocity)" },
+        Channel { name: "v", unit: "m/s", description: "speed of the CG (magnitude of its velocity)" },
         YAW,
         YAW_RATE,
         SLIP,

@@ -50,7 +50,7 @@ use super::ks::{
 use super::longitudinal::{Demand, Grade, handover_weight, stick_slip};
 use super::st::{G, cg_outputs};
 use super::{
-    Arithmetic, Gear, LowSpeed, ModelError, ModelInfo, ModelOptions, Signal, StandardOutputs, VehicleModel,
+    Arithmetic, Channel, Gear, LowSpeed, ModelError, ModelInfo, ModelOptions, StandardOutputs, VehicleModel,
     WithTires, need, need_group,
 };
 use crate::Vehicle;
@@ -64,16 +64,16 @@ pub static INFO: ModelInfo = ModelInfo {
         X,
         Y,
         STEER,
-        Signal { name: "v", unit: "m/s", description: "speed of the CG (magnitude of its velocity)" },
+        Channel { name: "v", unit: "m/s", description: "speed of the CG (magnitude of its velocity)" },
         YAW,
         YAW_RATE,
         SLIP,
-        Signal {
+        Channel {
             name: "omega_front",
             unit: "rad/s",
             description: "front wheel spin rate, positive rolling forward",
         },
-        Signal {
+        Channel {
             name: "omega_rear",
             unit: "rad/s",
             description: "rear wheel spin rate, positive rolling forward",

@@ -55,7 +55,7 @@ use super::ks::{
 use super::longitudinal::{Demand, Grade, handover_weight, stick_slip};
 use super::st::{G, LOW_SPEED_BAND, cg_outputs};
 use super::{
-    Arithmetic, Gear, LowSpeed, ModelError, ModelInfo, ModelOptions, Signal, StandardOutputs, VehicleModel,
+    Arithmetic, Channel, Gear, LowSpeed, ModelError, ModelInfo, ModelOptions, StandardOutputs, VehicleModel,
     WithTires, need, need_group,
 };
 use crate::Vehicle;
@@ -69,7 +69,7 @@ pub static INFO: ModelInfo = ModelInfo {
         X,
         Y,
         STEER,
-        Signal { name: "v", unit: "m/s", description: "speed of the CG (magnitude of its velocity)" },
+        Channel { name: "v", unit: "m/s", description: "speed of the CG (magnitude of its velocity)" },
         YAW,
         YAW_RATE,
         SLIP,

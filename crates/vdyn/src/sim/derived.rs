@@ -27,7 +27,7 @@
 use crate::sim::course::{Course, Path};
 use crate::sim::driver::PurePursuit;
 use crate::sim::loads::WheelLoads;
-use crate::sim::run::{Control, Method, RunSpec, SimError, Solver, StopEvents, simulate};
+use crate::sim::run::{Control, Method, RunSpec, SimError, SolverSettings, StopEvents, simulate};
 use serde::Serialize;
 
 /// One steady-state point of a circle sweep.
@@ -170,7 +170,12 @@ pub fn circle_sweep<M: WheelLoads>(
     let mut points = Vec::with_capacity(speeds.len());
     for &v in speeds {
         let spec = RunSpec {
-            solver: Solver { method: Method::Rk4, step: 0.005, record_every: 20, ..Solver::default() },
+            solver: SolverSettings {
+                method: Method::Rk4,
+                step: 0.005,
+                record_every: 20,
+                ..SolverSettings::default()
+            },
             duration: settle,
             stop: StopEvents::default(),
             control: Control::Driver {

@@ -46,7 +46,7 @@ pub fn initial_state<M: VehicleModel>(model: &M, initial: &Initial) -> Result<M:
             x.as_mut().copy_from_slice(v);
             Ok(x)
         }
-        Initial::Init(core) => model.init(core).ok_or(ModelError::NoInit { model: info.name }),
+        Initial::Core(core) => model.init(core).ok_or(ModelError::NoInit { model: info.name }),
     }
 }
 
@@ -86,18 +86,18 @@ pub fn run_kind(
 /// ```
 /// use vdyn::Vehicle;
 /// use vdyn::models::ModelKind;
-/// use vdyn::sim::{Control, RunSpec, Solver, StopEvents, Warning};
+/// use vdyn::sim::{Control, RunSpec, SolverSettings, StopEvents, Warning};
 /// use vdyn::sim::job::run_warnings;
 /// use vdyn::sim::scenario::Initial;
 /// let vehicle = Vehicle::preset("bmw-320i")?;
 /// let spec = RunSpec {
-///     solver: Solver::default(),
+///     solver: SolverSettings::default(),
 ///     duration: 0.1,
 ///     stop: StopEvents::default(),
 ///     control: Control::Raw(vec![1.0, 0.0]), // 1 rad/s: beyond the 0.4 rad/s steering-rate limit
 ///     footprint: None,
 /// };
-/// let run = vdyn::sim::job::run_kind(ModelKind::St, &vehicle, &Initial::Init([0.0; 7]), &spec, 9.81)?;
+/// let run = vdyn::sim::job::run_kind(ModelKind::St, &vehicle, &Initial::Core([0.0; 7]), &spec, 9.81)?;
 /// let w = run_warnings(ModelKind::St, &vehicle, &spec, &run);
 /// assert!(matches!(w[..], [Warning::SteerRateClipped { value: 1.0, .. }]), "{w:?}");
 /// # Ok::<(), Box<dyn std::error::Error>>(())
@@ -160,11 +160,11 @@ pub fn prepare(scenario: &Scenario, vehicle: &Vehicle, origin: &str) -> Result<P
     })?;
     let mut initial = scenario.initial(origin)?;
     let speed = match &initial {
-        Initial::Init(c) => c[3],
+        Initial::Core(c) => c[3],
         Initial::State(_) => 0.0,
     };
     let spec = scenario.run_spec(vehicle, speed, origin)?;
-    if let (Control::Driver { course, .. }, Initial::Init(core)) = (&spec.control, &mut initial) {
+    if let (Control::Driver { course, .. }, Initial::Core(core)) = (&spec.control, &mut initial) {
         let i = &scenario.initial;
         if i.init.is_none() && i.y.is_none() && i.yaw.is_none() {
             let (p, heading) = course.start_pose(core[0]);
@@ -219,7 +219,7 @@ mod tests {
     use super::*;
     use crate::models::Arithmetic;
     use crate::models::mb::MultiBody;
-    use crate::sim::run::{Solver, StopEvents};
+    use crate::sim::run::{SolverSettings, StopEvents};
 
     #[test]
     fn run_kind_builds_the_model_in_the_arithmetic_the_solver_names() {
@@ -230,15 +230,20 @@ mod tests {
         let core = [0.0, 0.0, 0.02, 15.0, 0.0, 0.0, 0.0];
         let final_row = |arithmetic: Arithmetic| {
             let spec = RunSpec {
-                solver: Solver { step: 0.001, record_every: 1000, arithmetic, ..Solver::default() },
+                solver: SolverSettings {
+                    step: 0.001,
+                    record_every: 1000,
+                    arithmetic,
+                    ..SolverSettings::default()
+                },
                 duration: 1.0,
                 stop: StopEvents::default(),
                 control: Control::Raw(vec![0.05, 0.5]),
                 footprint: None,
             };
-            let by_kind = run_kind(ModelKind::Mb, &vehicle, &Initial::Init(core), &spec, 9.81).unwrap();
+            let by_kind = run_kind(ModelKind::Mb, &vehicle, &Initial::Core(core), &spec, 9.81).unwrap();
             let model = MultiBody::new(&vehicle).unwrap().with_arithmetic(arithmetic);
-            let by_hand = run_model(&model, &Initial::Init(core), &spec, 9.81).unwrap();
+            let by_hand = run_model(&model, &Initial::Core(core), &spec, 9.81).unwrap();
             assert_eq!(by_kind.rows, by_hand.rows, "{arithmetic:?}");
             by_kind.rows.last().unwrap().clone()
         };

@@ -71,7 +71,7 @@
 
 use crate::Vehicle;
 use crate::sim::course::Course;
-use crate::sim::run::{Method, Recorded, Solver};
+use crate::sim::run::{Method, Recorded, SolverSettings};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -166,7 +166,7 @@ impl RunMetadata {
     /// The metadata of a run simulated with `solver` at `gravity` [m/s²]: [`Self::of_recorded`]
     /// with the solver's step and recording interval, dopri5's tolerances and the gravity, as
     /// `vdyn simulate -o` writes them.
-    pub fn of_run(rec: &Recorded, vehicle: &Vehicle, solver: &Solver, gravity: f64) -> RunMetadata {
+    pub fn of_run(rec: &Recorded, vehicle: &Vehicle, solver: &SolverSettings, gravity: f64) -> RunMetadata {
         let mut meta = RunMetadata::of_recorded(rec, vehicle, solver.step);
         meta.record_every = Some(solver.record_every);
         if solver.method == Method::Dopri5 {

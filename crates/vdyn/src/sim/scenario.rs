@@ -62,7 +62,7 @@ use crate::models::{Arithmetic, Gear, LowSpeed, ModelError, ModelOptions};
 use crate::sim::course::{Course, Footprint, Iso3888, Path};
 use crate::sim::driver::PurePursuit;
 use crate::sim::maneuver::{Signal, SteerSource};
-use crate::sim::run::{Control, Method, RunSpec, Solver, StopEvents};
+use crate::sim::run::{Control, Method, RunSpec, SolverSettings, StopEvents};
 use crate::units::{Dimension, UnitContext, parse_quantity};
 use serde::Deserialize;
 
@@ -326,7 +326,7 @@ pub struct Scenario {
     base: Option<std::path::PathBuf>,
 }
 
-/// The names of CommonRoad's 7-value core state ([`Initial::Init`]), in order; the keys of the
+/// The names of CommonRoad's 7-value core state ([`Initial::Core`]), in order; the keys of the
 /// scenario's `[initial]` table and the `init.<name>` of a sweep.
 pub const CORE_NAMES: [&str; 7] = ["x", "y", "steer", "v", "yaw", "yaw_rate", "slip"];
 
@@ -345,8 +345,9 @@ pub const CORE_DIMENSIONS: [Dimension; 7] = [
 /// The initial condition, before the model turns it into a state.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Initial {
-    /// The 7-value CommonRoad init form [x, y, steer, v, yaw, yaw_rate, slip].
-    Init([f64; 7]),
+    /// CommonRoad's 7-value core state [x, y, steer, v, yaw, yaw_rate, slip], which each
+    /// model's `init` completes to its own state.
+    Core([f64; 7]),
     /// A full state vector.
     State(Vec<f64>),
 }
@@ -450,14 +451,14 @@ impl Scenario {
                     format!("needs 7 values [x, y, steer, v, yaw, yaw_rate, slip], got {}", v.len()),
                 )
             })?;
-            return Ok(Initial::Init(arr));
+            return Ok(Initial::Core(arr));
         }
         let get = |key: &str, r: &Option<Raw>, dim| -> Result<f64, ScenarioError> {
             r.as_ref().map_or(Ok(0.0), |r| {
                 r.si(dim, &self.units).map_err(|m| Self::invalid(origin, &format!("initial.{key}"), m))
             })
         };
-        Ok(Initial::Init([
+        Ok(Initial::Core([
             get("x", &i.x, Dimension::Length)?,
             get("y", &i.y, Dimension::Length)?,
             get("steer", &i.steer, Dimension::Angle)?,
@@ -549,8 +550,8 @@ impl Scenario {
             };
             return Err(inv("road.grade", message));
         }
-        let d = Solver::default();
-        let solver = Solver {
+        let d = SolverSettings::default();
+        let solver = SolverSettings {
             method,
             step,
             record_every: self.record.every.unwrap_or(1),
@@ -836,7 +837,7 @@ start = "0.5 s"
     fn a_good_file_builds_an_open_loop_run() {
         let s = Scenario::from_toml(GOOD, "good.toml", &UnitContext::default()).unwrap();
         let v = Vehicle::preset("bmw-320i").unwrap();
-        let Initial::Init(init) = s.initial("good.toml").unwrap() else { panic!() };
+        let Initial::Core(init) = s.initial("good.toml").unwrap() else { panic!() };
         assert!((init[3] - 60.0 / 3.6).abs() < 1e-12);
         let spec = s.run_spec(&v, init[3], "good.toml").unwrap();
         let Control::OpenLoop { steer: Some(sig), .. } = spec.control else { panic!() };

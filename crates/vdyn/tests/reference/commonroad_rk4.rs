@@ -9,7 +9,7 @@ use vdyn::Vehicle;
 use vdyn::models::StateVector;
 use vdyn::models::ks::KinematicSingleTrack;
 use vdyn::models::st::SingleTrack;
-use vdyn::sim::{Control, Method, RunSpec, Solver, StopEvents, WheelLoads, simulate};
+use vdyn::sim::{Control, Method, RunSpec, SolverSettings, StopEvents, WheelLoads, simulate};
 
 /// (model, x0, u, step, steps, final state), printed by the script.
 type Run = (&'static str, &'static [f64], [f64; 2], f64, usize, &'static [f64]);
@@ -59,7 +59,14 @@ const REFERENCE: &[Run] = &[
 
 fn spec(u: [f64; 2], method: Method, step: f64, duration: f64, tol: f64) -> RunSpec {
     RunSpec {
-        solver: Solver { method, step, record_every: 1000, rtol: tol, atol: tol * 1e-2, ..Solver::default() },
+        solver: SolverSettings {
+            method,
+            step,
+            record_every: 1000,
+            rtol: tol,
+            atol: tol * 1e-2,
+            ..SolverSettings::default()
+        },
         duration,
         stop: StopEvents::default(),
         control: Control::Raw(u.to_vec()),

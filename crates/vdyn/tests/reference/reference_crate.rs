@@ -9,7 +9,7 @@ use vdyn::Vehicle;
 use vdyn::models::st::SingleTrack;
 use vdyn::models::std_drift::SingleTrackDrift;
 use vdyn::models::{StateVector, VehicleModel};
-use vdyn::sim::{Control, Method, RunSpec, Solver, StopEvents, WheelLoads, simulate};
+use vdyn::sim::{Control, Method, RunSpec, SolverSettings, StopEvents, WheelLoads, simulate};
 
 struct Rhs<'a, M: VehicleModel> {
     model: &'a M,
@@ -39,13 +39,13 @@ fn reference<M: VehicleModel<State = [f64; N]>, const N: usize>(
 
 fn ours<M: WheelLoads>(m: &M, x0: M::State, u: &[f64], t: f64, method: Method) -> Vec<f64> {
     let spec = RunSpec {
-        solver: Solver {
+        solver: SolverSettings {
             method,
             step: 0.001,
             record_every: 100,
             rtol: 1e-9,
             atol: 1e-11,
-            ..Solver::default()
+            ..SolverSettings::default()
         },
         duration: t,
         stop: StopEvents::default(),

@@ -12,7 +12,7 @@
 
 use vdyn::Vehicle;
 use vdyn::models::{Gear, ModelKind, ModelOptions, VehicleModel};
-use vdyn::sim::{Control, Method, Recorded, RunSpec, Solver, StopEvents, WheelLoads, simulate};
+use vdyn::sim::{Control, Method, Recorded, RunSpec, SolverSettings, StopEvents, WheelLoads, simulate};
 use vdyn::with_model;
 
 const G: f64 = 9.81;
@@ -23,7 +23,14 @@ fn vehicle_for(kind: ModelKind) -> Vehicle {
 
 fn spec(u: [f64; 2], method: Method, duration: f64) -> RunSpec {
     RunSpec {
-        solver: Solver { method, step: 0.001, record_every: 5, rtol: 1e-7, atol: 1e-9, ..Solver::default() },
+        solver: SolverSettings {
+            method,
+            step: 0.001,
+            record_every: 5,
+            rtol: 1e-7,
+            atol: 1e-9,
+            ..SolverSettings::default()
+        },
         duration,
         stop: StopEvents::default(),
         control: Control::Raw(u.to_vec()),

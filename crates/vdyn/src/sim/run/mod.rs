@@ -46,7 +46,7 @@
 //!
 //! # Stages
 //!
-//! `settings` (what a run is: [`RunSpec`], [`Solver`], [`StopEvents`], [`Control`]), `control`
+//! `settings` (what a run is: [`RunSpec`], [`SolverSettings`], [`StopEvents`], [`Control`]), `control`
 //! (the model's inputs from raw values, signals or the driver), `stepping` (the model as the
 //! integrators' right-hand side; the plain fixed-step loop of runs without events, and one loop
 //! for any [`Stepper`](crate::integrate::Stepper) — [`FixedStepper`](crate::integrate::FixedStepper)
@@ -66,8 +66,8 @@ mod summary;
 pub use control::STEER_TRACKING_GAIN;
 pub use errors::{Diverged, SimError};
 pub use recording::{Recorded, columns};
-pub use settings::{Control, MAX_FIXED_STEPS, MAX_ROWS, Method, RunSpec, Solver, StopEvents};
-pub use summary::{StopReason, Summary, Warning};
+pub use settings::{Control, MAX_FIXED_STEPS, MAX_ROWS, Method, RunSpec, SolverSettings, StopEvents};
+pub use summary::{StopReason, Summary, UnknownStopReason, Warning};
 
 use control::{Inputs, roles};
 use errors::non_finite;
@@ -101,11 +101,11 @@ use crate::sim::loads::WheelLoads;
 /// ```
 /// use vdyn::Vehicle;
 /// use vdyn::models::{VehicleModel, ks::KinematicSingleTrack};
-/// use vdyn::sim::{Control, RunSpec, Solver, StopEvents, StopReason, simulate};
+/// use vdyn::sim::{Control, RunSpec, SolverSettings, StopEvents, StopReason, simulate};
 /// let model = KinematicSingleTrack::new(&Vehicle::preset("bmw-320i")?)?;
 /// let x0 = model.init(&[0.0, 0.0, 0.0, 10.0, 0.0, 0.0, 0.0]).unwrap();
 /// let spec = RunSpec {
-///     solver: Solver::default(), // RK4, 1 ms
+///     solver: SolverSettings::default(), // RK4, 1 ms
 ///     duration: 2.0,
 ///     stop: StopEvents::default(),
 ///     control: Control::Raw(vec![0.0, 0.0]), // no steering rate, no longitudinal demand

@@ -12,9 +12,10 @@ pub const MAX_FIXED_STEPS: f64 = 1.0e7;
 /// The most rows a run may record: duration / (step × record_every).
 pub const MAX_ROWS: f64 = 2.0e6;
 
-/// Solver and recording settings.
+/// The settings of a run's integration: the method, its step and tolerances, the recording
+/// interval, and the model options the engine applies where it builds the model.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Solver {
+pub struct SolverSettings {
     /// Method.
     pub method: Method,
     /// Fixed step (Euler, RK4) or recording interval base (DOPRI5) [s].
@@ -38,7 +39,7 @@ pub struct Solver {
     pub grade: f64,
 }
 
-impl Solver {
+impl SolverSettings {
     /// The model options these settings name (see [`crate::models::ModelOptions`]).
     pub fn model_options(&self) -> ModelOptions {
         ModelOptions {
@@ -50,7 +51,7 @@ impl Solver {
     }
 }
 
-impl Default for Solver {
+impl Default for SolverSettings {
     fn default() -> Self {
         Self {
             method: Method::Rk4,
@@ -101,8 +102,8 @@ pub enum Control {
 /// A complete run description (no I/O).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunSpec {
-    /// Solver and recording.
-    pub solver: Solver,
+    /// Integration and recording.
+    pub solver: SolverSettings,
     /// End time [s].
     pub duration: f64,
     /// Stop events.

@@ -38,6 +38,33 @@ impl StopReason {
     }
 }
 
+impl StopReason {
+    /// Every reason, in declaration order.
+    pub const ALL: [StopReason; 5] = [
+        StopReason::Duration,
+        StopReason::SpeedZero,
+        StopReason::WheelLift,
+        StopReason::ConeHit,
+        StopReason::NumericalFault,
+    ];
+}
+
+/// A name that is not a [`StopReason`]'s.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("`{0}` is not a stop reason (duration, speed_zero, wheel_lift, cone_hit, numerical_fault)")]
+pub struct UnknownStopReason(pub String);
+
+impl std::str::FromStr for StopReason {
+    type Err = UnknownStopReason;
+    /// The reason named as the JSON summary and the sweep CSV name it ([`StopReason::name`]).
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        StopReason::ALL
+            .into_iter()
+            .find(|r| r.name() == s.trim())
+            .ok_or_else(|| UnknownStopReason(s.to_string()))
+    }
+}
+
 impl std::fmt::Display for StopReason {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.name())
@@ -369,5 +396,19 @@ impl Tally {
             steps,
             warnings,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stop_reasons_read_back_their_names() {
+        for r in StopReason::ALL {
+            assert_eq!(r.to_string().parse::<StopReason>(), Ok(r));
+            assert_eq!(serde_json::to_string(&r).unwrap(), format!("\"{r}\""));
+        }
+        assert!("stopped".parse::<StopReason>().is_err());
     }
 }

@@ -1,7 +1,7 @@
 //! Engine tests on a small kinematic single-track model whose motions have closed forms.
 
 use super::*;
-use crate::models::{InputRole, ModelInfo, Signal as Sig, StandardOutputs, VehicleModel};
+use crate::models::{Channel, InputRole, ModelInfo, StandardOutputs, VehicleModel};
 use crate::sim::course::{Course, Path};
 use crate::sim::driver::PurePursuit;
 use crate::sim::maneuver::Signal;
@@ -17,15 +17,15 @@ static INFO: ModelInfo = ModelInfo {
     name: "test-ks",
     title: "test kinematic single track",
     states: &[
-        Sig { name: "x", unit: "m", description: "" },
-        Sig { name: "y", unit: "m", description: "" },
-        Sig { name: "steer", unit: "rad", description: "" },
-        Sig { name: "v", unit: "m/s", description: "" },
-        Sig { name: "yaw", unit: "rad", description: "" },
+        Channel { name: "x", unit: "m", description: "" },
+        Channel { name: "y", unit: "m", description: "" },
+        Channel { name: "steer", unit: "rad", description: "" },
+        Channel { name: "v", unit: "m/s", description: "" },
+        Channel { name: "yaw", unit: "rad", description: "" },
     ],
     inputs: &[
-        Sig { name: "steer_rate", unit: "rad/s", description: "" },
-        Sig { name: "accel", unit: "m/s^2", description: "" },
+        Channel { name: "steer_rate", unit: "rad/s", description: "" },
+        Channel { name: "accel", unit: "m/s^2", description: "" },
     ],
     input_roles: &[InputRole::SteerRate, InputRole::LongitudinalAccel],
     reference_point: "rear axle",
@@ -65,13 +65,13 @@ const M: Kinematic = Kinematic { l: 2.5, b: 1.3 };
 
 fn spec(control: Control, duration: f64, method: Method) -> RunSpec {
     RunSpec {
-        solver: Solver {
+        solver: SolverSettings {
             method,
             step: 0.001,
             record_every: 10,
             rtol: 1e-9,
             atol: 1e-11,
-            ..Solver::default()
+            ..SolverSettings::default()
         },
         duration,
         stop: StopEvents::default(),
@@ -265,10 +265,10 @@ static RICCATI: ModelInfo = ModelInfo {
     name: "test-riccati",
     title: "finite-time blow-up",
     states: &[
-        Sig { name: "calm", unit: "m", description: "" },
-        Sig { name: "wild", unit: "m/s", description: "" },
+        Channel { name: "calm", unit: "m", description: "" },
+        Channel { name: "wild", unit: "m/s", description: "" },
     ],
-    inputs: &[Sig { name: "unused", unit: "-", description: "" }],
+    inputs: &[Channel { name: "unused", unit: "-", description: "" }],
     input_roles: &[InputRole::Force],
     reference_point: "none",
     source: "test",
