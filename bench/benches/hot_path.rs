@@ -311,7 +311,12 @@ fn runs(c: &mut Criterion) {
     });
     // The whole simulation engine (input handling, finiteness checks, recording every 100 steps).
     let spec = RunSpec {
-        solver: SolverSettings { method: Method::Rk4, step: STEP, record_every: 100, ..SolverSettings::default() },
+        solver: SolverSettings {
+            method: Method::Rk4,
+            step: STEP,
+            record_every: 100,
+            ..SolverSettings::default()
+        },
         duration: DURATION,
         stop: StopEvents::default(),
         control: Control::Raw(INPUT.to_vec()),
@@ -349,7 +354,12 @@ fn sweep(c: &mut Criterion) {
     )
     .expect("plan");
     let spec = RunSpec {
-        solver: SolverSettings { method: Method::Rk4, step: STEP, record_every: 100, ..SolverSettings::default() },
+        solver: SolverSettings {
+            method: Method::Rk4,
+            step: STEP,
+            record_every: 100,
+            ..SolverSettings::default()
+        },
         duration: DURATION,
         stop: StopEvents::default(),
         control: Control::Raw(INPUT.to_vec()),

@@ -362,6 +362,24 @@ impl FixedGrid {
     ///
     /// The plain loop of vdyn's fixed-step runs (no event location, no dense output): the state
     /// stays in registers, four evaluations of f per RK4 step.
+    ///
+    /// # Errors
+    ///
+    /// `Err(b)` with the value `after` broke with.
+    ///
+    /// ```
+    /// use std::ops::ControlFlow;
+    /// use vdyn::integrate::{FixedGrid, FixedStep};
+    /// // ẏ = 1 from y = 0 by Euler (exact): stop where y first exceeds 0.25.
+    /// let grid = FixedGrid::new(0.0, 1.0, 0.1);
+    /// let first_above =
+    ///     grid.run(&mut |_t, _y: &[f64; 1]| [1.0], [0.0], FixedStep::Euler, |i, t, y, _, _| {
+    ///         if y[0] > 0.25 { ControlFlow::Break((i, t)) } else { ControlFlow::Continue(()) }
+    ///     });
+    /// let (i, t) = first_above.unwrap_err();
+    /// assert_eq!(i, 2);
+    /// assert!((t - 0.3).abs() < 1e-15);
+    /// ```
     #[inline(always)]
     pub fn run<S: StateVector, B>(
         &self,
@@ -464,7 +482,22 @@ pub struct FixedStepper<S: StateVector> {
 }
 
 impl<S: StateVector> FixedStepper<S> {
-    /// Starts `method` at (t0, y0) on steps of `h` to `t_end`.
+    /// Starts `method` at (t0, y0) on steps of `h` to `t_end` (evaluating f once, at t0).
+    ///
+    /// ```
+    /// use vdyn::integrate::{FixedStep, FixedStepper, Stepper};
+    /// // ẏ = −y from y(0) = 1 to t = 1 in steps of 0.1: y = e^(−t) at the steps and between them.
+    /// let mut f = |_t: f64, y: &[f64; 1]| [-y[0]];
+    /// let mut s = FixedStepper::new(&mut f, FixedStep::Rk4, 0.0, [1.0], 1.0, 0.1);
+    /// while !s.done() {
+    ///     s.step(&mut f)?;
+    ///     let mid = 0.5 * (s.t_prev() + s.t());
+    ///     assert!((s.interpolate(mid)[0] - (-mid).exp()).abs() < 1e-6);
+    /// }
+    /// assert_eq!((s.t(), s.steps()), (1.0, 10));
+    /// assert!((s.y()[0] - (-1.0f64).exp()).abs() < 1e-6);
+    /// # Ok::<(), vdyn::integrate::IntegrateError>(())
+    /// ```
     pub fn new(f: &mut impl RightHandSide<S>, method: FixedStep, t0: f64, y0: S, t_end: f64, h: f64) -> Self {
         let dy = f.eval(t0, &y0);
         Self {
@@ -713,6 +746,25 @@ impl<S: StateVector> Dopri5<S> {
 
     /// The same integrator with the stop time `t_stop` of its [`Stepper`] interface (no stop
     /// time by default; [`Dopri5::step`] takes its own).
+    ///
+    /// ```
+    /// use vdyn::integrate::{Dopri5, Dopri5Settings, Stepper};
+    /// // ẍ = −x from x = 1, ẋ = 0: x = cos t, on the dense output at t = 0.25, 0.5, …
+    /// let mut f = |_t: f64, y: &[f64; 2]| [y[1], -y[0]];
+    /// let tight = Dopri5Settings { rtol: 1e-9, atol: 1e-12, ..Default::default() };
+    /// let mut d = Dopri5::new(&mut f, 0.0, [1.0, 0.0], tight)?.until(3.0);
+    /// let mut k = 1;
+    /// while !d.done() {
+    ///     Stepper::step(&mut d, &mut f)?;
+    ///     while 0.25 * k as f64 <= d.t() {
+    ///         let t = 0.25 * k as f64;
+    ///         assert!((d.interpolate(t)[0] - t.cos()).abs() < 1e-7);
+    ///         k += 1;
+    ///     }
+    /// }
+    /// assert_eq!((d.t(), k), (3.0, 13));
+    /// # Ok::<(), vdyn::integrate::IntegrateError>(())
+    /// ```
     pub fn until(self, t_stop: f64) -> Self {
         Self { t_stop, ..self }
     }
