@@ -2,7 +2,7 @@
 //! form that pandas (`comment='#'`) and polars (`comment_prefix='#'`) read unchanged.
 //!
 //! This module is the one place that writes and reads the format; the command-line tool, the
-//! plots and the player, and other front ends go through [`write`] and [`read`].
+//! plots and the player, and other front ends go through [`write`](fn@write) and [`read`].
 //!
 //! # Format, version 1
 //!
@@ -441,11 +441,11 @@ pub fn write<R: AsRef<[f64]>>(
     Ok(out)
 }
 
-/// Writes a simulated run as a version-1 run file (see [`write`]).
+/// Writes a simulated run as a version-1 run file (see [`write`](fn@write)).
 ///
 /// # Errors
 ///
-/// As [`write`].
+/// As [`write`](fn@write).
 pub fn write_recorded(rec: &Recorded, meta: &RunMetadata) -> Result<String, RunFileError> {
     write(meta, &rec.columns, &rec.rows)
 }

@@ -46,15 +46,14 @@
 //!
 //! # Stages
 //!
-//! `settings` (what a run is: [`RunSpec`], [`SolverSettings`], [`StopEvents`], [`Control`]), `control`
-//! (the model's inputs from raw values, signals or the driver), `stepping` (the model as the
-//! integrators' right-hand side; the plain fixed-step loop of runs without events, and one loop
-//! for any [`Stepper`](crate::integrate::Stepper) — [`FixedStepper`](crate::integrate::FixedStepper)
-//! or [`Dopri5`](crate::integrate::Dopri5) — that records the output times on the stepper's
-//! interpolant, locates stop events on it and sweeps the footprint over the cones), `recording`
-//! (columns, rows, [`Recorded`]), `summary` ([`Summary`] tallied from the typed outputs as each
-//! row is recorded, [`StopReason`]), `errors` ([`SimError`], [`Diverged`]); [`simulate`] here
-//! runs them in order.
+//! `settings` (what a run is: [`RunSpec`], [`SolverSettings`], [`StopEvents`], [`Control`]),
+//! `control` (the model's inputs from raw values, signals or the driver), `stepping` (the model as
+//! the integrators' right-hand side; the plain fixed-step loop of runs without events, and one loop
+//! for any [`Stepper`](crate::integrate::Stepper) — [`FixedStepper`] or [`Dopri5`] — that records
+//! the output times on the stepper's interpolant, locates stop events on it and sweeps the
+//! footprint over the cones), `recording` (columns, rows, [`Recorded`]), `summary` ([`Summary`]
+//! tallied from the typed outputs as each row is recorded, [`StopReason`]), `errors` ([`SimError`],
+//! [`Diverged`]); [`simulate`] here runs them in order.
 
 mod control;
 mod errors;
