@@ -7,7 +7,8 @@
 
 #![allow(clippy::expect_used, reason = "a benchmark on the built-in presets fails loudly if they break")]
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::measurement::{Measurement, ValueFormatter};
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
 use vdyn::Vehicle;
 use vdyn::integrate::{FixedStep, RightHandSide, integrate_fixed, rk4_step};
@@ -289,10 +290,72 @@ fn derivatives(c: &mut Criterion) {
     derivative_bench(c, "rigid6", &RigidBody6::new(&v).expect("rigid6"), &[100.0, 0.0, 0.0, 0.0, 0.0, 10.0]);
 }
 
+/// The CPU time of the benchmark's thread [ns], from the first field of
+/// `/proc/thread-self/schedstat` (time on a CPU): on a machine shared with other work it leaves
+/// out the time the thread waited for a core, which wall time counts.
+struct ThreadCpuTime;
+
+fn thread_cpu_ns() -> u64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next().and_then(|v| v.parse().ok()))
+        .expect("/proc/thread-self/schedstat (Linux)")
+}
+
+impl Measurement for ThreadCpuTime {
+    type Intermediate = u64;
+    type Value = u64;
+    fn start(&self) -> u64 {
+        thread_cpu_ns()
+    }
+    fn end(&self, start: u64) -> u64 {
+        thread_cpu_ns().saturating_sub(start)
+    }
+    fn add(&self, a: &u64, b: &u64) -> u64 {
+        a + b
+    }
+    fn zero(&self) -> u64 {
+        0
+    }
+    fn to_f64(&self, v: &u64) -> f64 {
+        *v as f64
+    }
+    fn formatter(&self) -> &dyn ValueFormatter {
+        &CpuNanos
+    }
+}
+
+/// Formats CPU nanoseconds in ms.
+struct CpuNanos;
+
+impl ValueFormatter for CpuNanos {
+    fn scale_values(&self, _typical: f64, values: &mut [f64]) -> &'static str {
+        values.iter_mut().for_each(|v| *v /= 1e6);
+        "ms (CPU)"
+    }
+    fn scale_throughputs(&self, _typical: f64, _throughput: &Throughput, values: &mut [f64]) -> &'static str {
+        values.iter_mut().for_each(|v| *v /= 1e6);
+        "ms (CPU)"
+    }
+    fn scale_for_machines(&self, _values: &mut [f64]) -> &'static str {
+        "ns"
+    }
+}
+
+/// The 10 s runs in wall time (`rk4_10s_at_1ms`) and in the thread's CPU time
+/// (`rk4_10s_at_1ms_cpu`, for a shared machine).
 fn runs(c: &mut Criterion) {
+    runs_measured(c, "rk4_10s_at_1ms");
+}
+
+fn runs_cpu(c: &mut Criterion<ThreadCpuTime>) {
+    runs_measured(c, "rk4_10s_at_1ms_cpu");
+}
+
+fn runs_measured<T: Measurement>(c: &mut Criterion<T>, name: &str) {
     let v = bmw();
     let n = (DURATION / STEP).round() as usize;
-    let mut group = c.benchmark_group("rk4_10s_at_1ms");
+    let mut group = c.benchmark_group(name);
     group.sample_size(20);
     let bare = BareSt::of(&v);
     group.bench_function("st_bare_loop_baseline", |b| {
@@ -390,4 +453,11 @@ criterion_group! {
         .measurement_time(std::time::Duration::from_secs(3));
     targets = elementary, derivatives, runs, sweep
 }
-criterion_main!(benches);
+criterion_group! {
+    name = cpu;
+    config = Criterion::default().with_measurement(ThreadCpuTime)
+        .warm_up_time(std::time::Duration::from_millis(500))
+        .measurement_time(std::time::Duration::from_secs(3));
+    targets = runs_cpu
+}
+criterion_main!(benches, cpu);
