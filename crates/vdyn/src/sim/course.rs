@@ -238,6 +238,37 @@ pub enum Iso3888 {
     Part2,
 }
 
+impl Iso3888 {
+    /// The name a scenario's `[course] type` gives: `iso3888-1` or `iso3888-2`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Iso3888::Part1 => "iso3888-1",
+            Iso3888::Part2 => "iso3888-2",
+        }
+    }
+}
+
+/// A name that is neither `iso3888-1` nor `iso3888-2`.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("`{0}` is not one of iso3888-1, iso3888-2")]
+pub struct UnknownIso3888(pub String);
+
+impl std::str::FromStr for Iso3888 {
+    type Err = UnknownIso3888;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        [Iso3888::Part1, Iso3888::Part2]
+            .into_iter()
+            .find(|p| p.name() == s.trim())
+            .ok_or_else(|| UnknownIso3888(s.to_string()))
+    }
+}
+
+impl std::fmt::Display for Iso3888 {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// How the reference line of an ISO 3888 course cuts the lanes.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RacingLine {
@@ -431,6 +462,14 @@ impl Footprint {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn iso3888_parts_read_back_the_names_scenarios_give_them() {
+        for (part, name) in [(Iso3888::Part1, "iso3888-1"), (Iso3888::Part2, "iso3888-2")] {
+            assert_eq!((part.to_string(), name.parse()), (name.to_string(), Ok(part)));
+        }
+        assert_eq!("iso3888-3".parse::<Iso3888>(), Err(UnknownIso3888("iso3888-3".into())));
+    }
 
     #[test]
     fn iso3888_2_dimensions_follow_the_standard_for_a_1_61_m_car() {

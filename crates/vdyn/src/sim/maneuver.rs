@@ -37,6 +37,37 @@ pub enum SteerSource {
     RoadWheel,
 }
 
+impl SteerSource {
+    /// The name a scenario gives: `steering-wheel` or `road-wheel`.
+    pub fn name(self) -> &'static str {
+        match self {
+            SteerSource::SteeringWheel => "steering-wheel",
+            SteerSource::RoadWheel => "road-wheel",
+        }
+    }
+}
+
+/// A name that is neither `steering-wheel` nor `road-wheel`.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("`{0}` is not one of steering-wheel, road-wheel")]
+pub struct UnknownSteerSource(pub String);
+
+impl std::str::FromStr for SteerSource {
+    type Err = UnknownSteerSource;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        [SteerSource::SteeringWheel, SteerSource::RoadWheel]
+            .into_iter()
+            .find(|k| k.name() == s.trim())
+            .ok_or_else(|| UnknownSteerSource(s.to_string()))
+    }
+}
+
+impl std::fmt::Display for SteerSource {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// An input signal of time.
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
@@ -234,6 +265,15 @@ fn table_eval(times: &[f64], values: &[f64], t: f64) -> (f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn steer_sources_read_back_their_names_as_serde_writes_them() {
+        for k in [SteerSource::SteeringWheel, SteerSource::RoadWheel] {
+            assert_eq!(k.to_string().parse::<SteerSource>(), Ok(k));
+            assert_eq!(serde_json::to_string(&k).unwrap(), format!("\"{k}\""));
+        }
+        assert!("hand-wheel".parse::<SteerSource>().is_err());
+    }
 
     /// FMVSS 126 S7.9 sample by sample, from the rule's text: A sin(2π·0.7·t) until the third
     /// quarter-peak at 1.0714 s, held at −A for 500 ms, then the sine resumes and ends at

@@ -49,7 +49,7 @@ pub mod run_file;
 pub mod scenario;
 pub mod stability;
 
-pub use course::{Course, Footprint, Iso3888, Path, RacingLine};
+pub use course::{Course, Footprint, Iso3888, Path, RacingLine, UnknownIso3888};
 pub use driver::PurePursuit;
 pub use loads::WheelLoads;
 pub use maneuver::Signal;
