@@ -2,8 +2,12 @@
 //! 1 ms, a bare hand-written loop of the single-track equations as the no-abstraction baseline,
 //! and a sweep of 64 runs on one thread (`bench/sweep-scaling.sh` measures the thread scaling).
 //!
-//! Run: `cargo bench -p vdyn-bench --bench hot_path`. Report ratios against the baseline measured in
-//! the same run (the machine is shared): `docs/performance.md` records them.
+//! The 10 s runs are timed twice: in wall time (`rk4_10s_at_1ms`) and in the benchmark thread's
+//! CPU time (`rk4_10s_at_1ms_cpu`), which the other work of a shared machine does not inflate.
+//!
+//! Run: `cargo bench -p vdyn-bench --bench hot_path` (or `-- rk4_10s_at_1ms_cpu` for one group).
+//! Report ratios against the baseline measured in the same run (the machine is shared):
+//! `docs/performance.md` records them.
 
 #![allow(clippy::expect_used, reason = "a benchmark on the built-in presets fails loudly if they break")]
 
