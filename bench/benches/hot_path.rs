@@ -2,22 +2,27 @@
 //! 1 ms, a bare hand-written loop of the single-track equations as the no-abstraction baseline,
 //! and a sweep of 64 runs on one thread (`bench/sweep-scaling.sh` measures the thread scaling).
 //!
-//! Run: `cargo bench -p vdyn --bench hot_path`. Report ratios against the baseline measured in
-//! the same run (the machine is shared): `docs/performance.md` records them.
+//! The 10 s runs are timed twice: in wall time (`rk4_10s_at_1ms`) and in the benchmark thread's
+//! CPU time (`rk4_10s_at_1ms_cpu`), which the other work of a shared machine does not inflate.
+//!
+//! Run: `cargo bench -p vdyn-bench --bench hot_path` (or `-- rk4_10s_at_1ms_cpu` for one group).
+//! Report ratios against the baseline measured in the same run (the machine is shared):
+//! `docs/performance.md` records them.
 
 #![allow(clippy::expect_used, reason = "a benchmark on the built-in presets fails loudly if they break")]
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::measurement::{Measurement, ValueFormatter};
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
 use vdyn::Vehicle;
-use vdyn::integrate::{RightHandSide, integrate_fixed, rk4_step};
+use vdyn::integrate::{FixedStep, RightHandSide, integrate_fixed, rk4_step};
 use vdyn::models::VehicleModel;
 use vdyn::models::{
     ks::KinematicSingleTrack, kst::KinematicSingleTrackTrailer, mb::MultiBody, pm::PointMass,
 };
 use vdyn::models::{rigid6::RigidBody6, st::SingleTrack, std_drift::SingleTrackDrift};
 use vdyn::sim::job::run_kind;
-use vdyn::sim::run::{Control, Method, RunSpec, Solver, StopEvents, simulate};
+use vdyn::sim::run::{Control, Method, RunSpec, SolverSettings, StopEvents, simulate};
 use vdyn::sim::scenario::Initial;
 use vdyn::sweep::{Sampling, SweepPlan, Target, Variation};
 
@@ -172,31 +177,32 @@ fn bare_loop<const REGROUPED: bool>(p: &BareSt, x0: [f64; 7], u: [f64; 2], n: us
 }
 
 /// The bare loop's hand-written RK4 around a model's own right-hand side: separates the cost of
-/// the generic integrator from the cost of the model.
-fn hand_rk4<M: VehicleModel<State = [f64; 7], Input = [f64; 2]>>(
+/// the generic integrator from the cost of the model (and, for `mb`, whose equations are not
+/// written out by hand here, is the bare loop the engine is measured against).
+fn hand_rk4<const N: usize, M: VehicleModel<State = [f64; N], Input = [f64; 2]>>(
     m: &M,
-    x0: [f64; 7],
+    x0: [f64; N],
     u: [f64; 2],
     n: usize,
     h: f64,
-) -> [f64; 7] {
+) -> [f64; N] {
     let mut x = x0;
     for _ in 0..n {
         let k1 = m.derivative(&x, &u);
         let mut y = x;
-        for j in 0..7 {
+        for j in 0..N {
             y[j] = x[j] + 0.5 * h * k1[j];
         }
         let k2 = m.derivative(&y, &u);
-        for j in 0..7 {
+        for j in 0..N {
             y[j] = x[j] + 0.5 * h * k2[j];
         }
         let k3 = m.derivative(&y, &u);
-        for j in 0..7 {
+        for j in 0..N {
             y[j] = x[j] + h * k3[j];
         }
         let k4 = m.derivative(&y, &u);
-        for j in 0..7 {
+        for j in 0..N {
             x[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
         }
     }
@@ -214,7 +220,7 @@ impl<M: VehicleModel> RightHandSide<M::State> for Held<'_, M> {
 }
 
 fn run_model<M: VehicleModel>(model: &M, x0: M::State, u: M::Input) -> M::State {
-    integrate_fixed(&mut Held(model, u), 0.0, x0, DURATION, STEP, true)
+    integrate_fixed(&mut Held(model, u), 0.0, x0, DURATION, STEP, FixedStep::Rk4)
 }
 
 fn input_of<M: VehicleModel>(values: &[f64]) -> M::Input {
@@ -288,10 +294,72 @@ fn derivatives(c: &mut Criterion) {
     derivative_bench(c, "rigid6", &RigidBody6::new(&v).expect("rigid6"), &[100.0, 0.0, 0.0, 0.0, 0.0, 10.0]);
 }
 
+/// The CPU time of the benchmark's thread [ns], from the first field of
+/// `/proc/thread-self/schedstat` (time on a CPU): on a machine shared with other work it leaves
+/// out the time the thread waited for a core, which wall time counts.
+struct ThreadCpuTime;
+
+fn thread_cpu_ns() -> u64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next().and_then(|v| v.parse().ok()))
+        .expect("/proc/thread-self/schedstat (Linux)")
+}
+
+impl Measurement for ThreadCpuTime {
+    type Intermediate = u64;
+    type Value = u64;
+    fn start(&self) -> u64 {
+        thread_cpu_ns()
+    }
+    fn end(&self, start: u64) -> u64 {
+        thread_cpu_ns().saturating_sub(start)
+    }
+    fn add(&self, a: &u64, b: &u64) -> u64 {
+        a + b
+    }
+    fn zero(&self) -> u64 {
+        0
+    }
+    fn to_f64(&self, v: &u64) -> f64 {
+        *v as f64
+    }
+    fn formatter(&self) -> &dyn ValueFormatter {
+        &CpuNanos
+    }
+}
+
+/// Formats CPU nanoseconds in ms.
+struct CpuNanos;
+
+impl ValueFormatter for CpuNanos {
+    fn scale_values(&self, _typical: f64, values: &mut [f64]) -> &'static str {
+        values.iter_mut().for_each(|v| *v /= 1e6);
+        "ms (CPU)"
+    }
+    fn scale_throughputs(&self, _typical: f64, _throughput: &Throughput, values: &mut [f64]) -> &'static str {
+        values.iter_mut().for_each(|v| *v /= 1e6);
+        "ms (CPU)"
+    }
+    fn scale_for_machines(&self, _values: &mut [f64]) -> &'static str {
+        "ns"
+    }
+}
+
+/// The 10 s runs in wall time (`rk4_10s_at_1ms`) and in the thread's CPU time
+/// (`rk4_10s_at_1ms_cpu`, for a shared machine).
 fn runs(c: &mut Criterion) {
+    runs_measured(c, "rk4_10s_at_1ms");
+}
+
+fn runs_cpu(c: &mut Criterion<ThreadCpuTime>) {
+    runs_measured(c, "rk4_10s_at_1ms_cpu");
+}
+
+fn runs_measured<T: Measurement>(c: &mut Criterion<T>, name: &str) {
     let v = bmw();
     let n = (DURATION / STEP).round() as usize;
-    let mut group = c.benchmark_group("rk4_10s_at_1ms");
+    let mut group = c.benchmark_group(name);
     group.sample_size(20);
     let bare = BareSt::of(&v);
     group.bench_function("st_bare_loop_baseline", |b| {
@@ -310,7 +378,12 @@ fn runs(c: &mut Criterion) {
     });
     // The whole simulation engine (input handling, finiteness checks, recording every 100 steps).
     let spec = RunSpec {
-        solver: Solver { method: Method::Rk4, step: STEP, record_every: 100, ..Solver::default() },
+        solver: SolverSettings {
+            method: Method::Rk4,
+            step: STEP,
+            record_every: 100,
+            ..SolverSettings::default()
+        },
         duration: DURATION,
         stop: StopEvents::default(),
         control: Control::Raw(INPUT.to_vec()),
@@ -321,6 +394,9 @@ fn runs(c: &mut Criterion) {
     });
     let mb = MultiBody::new(&v).expect("mb");
     let x0 = mb.init(&CORE).expect("init");
+    group.bench_function("mb_model_in_hand_written_rk4", |b| {
+        b.iter(|| hand_rk4(black_box(&mb), x0, black_box(INPUT), n, STEP))
+    });
     group.bench_function("mb", |b| b.iter(|| run_model(black_box(&mb), x0, black_box(INPUT))));
     group.bench_function("mb_simulate_engine", |b| {
         b.iter(|| simulate(black_box(&mb), x0, &spec, G).expect("run").rows.len())
@@ -345,7 +421,12 @@ fn sweep(c: &mut Criterion) {
     )
     .expect("plan");
     let spec = RunSpec {
-        solver: Solver { method: Method::Rk4, step: STEP, record_every: 100, ..Solver::default() },
+        solver: SolverSettings {
+            method: Method::Rk4,
+            step: STEP,
+            record_every: 100,
+            ..SolverSettings::default()
+        },
         duration: DURATION,
         stop: StopEvents::default(),
         control: Control::Raw(INPUT.to_vec()),
@@ -359,7 +440,7 @@ fn sweep(c: &mut Criterion) {
                 .map(|i| {
                     let values = plan.values(i);
                     let vehicle = v.with_parameter("mass", values[1]).expect("mass");
-                    let initial = Initial::Init([0.0, 0.0, 0.0, values[0], 0.0, 0.0, 0.0]);
+                    let initial = Initial::Core([0.0, 0.0, 0.0, values[0], 0.0, 0.0, 0.0]);
                     let run =
                         run_kind(vdyn::models::ModelKind::St, &vehicle, &initial, &spec, G).expect("run");
                     run.rows.len()
@@ -376,4 +457,11 @@ criterion_group! {
         .measurement_time(std::time::Duration::from_secs(3));
     targets = elementary, derivatives, runs, sweep
 }
-criterion_main!(benches);
+criterion_group! {
+    name = cpu;
+    config = Criterion::default().with_measurement(ThreadCpuTime)
+        .warm_up_time(std::time::Duration::from_millis(500))
+        .measurement_time(std::time::Duration::from_secs(3));
+    targets = runs_cpu
+}
+criterion_main!(benches, cpu);

@@ -10,7 +10,8 @@ use std::path::{Path, PathBuf};
 use vdyn::models::ModelKind;
 use vdyn::sim::job::{JobError, Prepared, load_scenario, run_kind, run_warnings};
 use vdyn::sim::{
-    CORE_DIMENSIONS, Control, Initial, Method, Recorded, RunSpec, SimError, Solver, StopEvents, Warning,
+    CORE_DIMENSIONS, Control, Initial, Method, Recorded, RunSpec, SimError, SolverSettings, StopEvents,
+    Warning,
 };
 use vdyn::units::{Dimension, parse_any, parse_quantity};
 
@@ -141,7 +142,7 @@ fn flag_form(a: &RunFlags, edge: &Edge) -> Result<(vdyn::Vehicle, Prepared)> {
             let v = parse_components("--init", t, &CORE_DIMENSIONS.map(Some), edge)?;
             let mut core = [0.0; 7];
             core.copy_from_slice(&v);
-            Initial::Init(core)
+            Initial::Core(core)
         }
         (None, Some(t)) => {
             let dims: Vec<_> = info.states.iter().map(|s| s.dimension()).collect();
@@ -172,7 +173,7 @@ fn flag_form(a: &RunFlags, edge: &Edge) -> Result<(vdyn::Vehicle, Prepared)> {
         Dimension::Time,
     )?;
     let spec = RunSpec {
-        solver: Solver::default(),
+        solver: SolverSettings::default(),
         duration,
         stop: StopEvents::default(),
         control: Control::Raw(inputs),
@@ -213,8 +214,9 @@ pub fn prepare_run(scenario: Option<&Path>, a: &RunFlags, edge: &Edge) -> Result
         p.spec.solver.step = edge.positive("--step", s, Dimension::Time)?;
     }
     if let Some(m) = &a.integrator {
-        p.spec.solver.method = Method::parse(m)
-            .ok_or_else(|| anyhow!("--integrator: `{m}` is not one of rk4, dopri5, euler"))?;
+        p.spec.solver.method = m
+            .parse::<Method>()
+            .map_err(|_| anyhow!("--integrator: `{m}` is not one of rk4, dopri5, euler"))?;
     }
     if let Some(name) = &a.arithmetic {
         p.spec.solver.arithmetic = crate::args::arithmetic("--arithmetic", name)?;

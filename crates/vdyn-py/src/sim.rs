@@ -10,7 +10,7 @@ use pyo3::types::PyDict;
 use std::path::{Path, PathBuf};
 use vdyn::Vehicle;
 use vdyn::sim::job::{self, JobError};
-use vdyn::sim::{Recorded, Scenario, SimError, Solver};
+use vdyn::sim::{Recorded, Scenario, SimError, SolverSettings};
 
 /// A recorded run: the time grid, the model's states, the inputs and the derived outputs, as
 /// `vdyn simulate` writes them.
@@ -25,7 +25,7 @@ use vdyn::sim::{Recorded, Scenario, SimError, Solver};
 pub struct PyRun {
     rec: Recorded,
     vehicle: Vehicle,
-    solver: Solver,
+    solver: SolverSettings,
     gravity: f64,
     states: usize,
 }

@@ -1,10 +1,10 @@
 //! What a run is: the integrator settings, the stop events, the control and the duration.
 
+pub use crate::integrate::Method;
 use crate::models::{Arithmetic, Gear, LowSpeed, ModelOptions};
 use crate::sim::course::{Course, Footprint};
 use crate::sim::driver::PurePursuit;
 use crate::sim::maneuver::Signal;
-use serde::Serialize;
 
 /// The most steps a fixed-step (Euler, RK4) run may take: duration / step.
 pub const MAX_FIXED_STEPS: f64 = 1.0e7;
@@ -12,33 +12,10 @@ pub const MAX_FIXED_STEPS: f64 = 1.0e7;
 /// The most rows a run may record: duration / (step × record_every).
 pub const MAX_ROWS: f64 = 2.0e6;
 
-/// The integration method.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Method {
-    /// Explicit Euler, fixed step.
-    Euler,
-    /// Classic RK4, fixed step.
-    Rk4,
-    /// Adaptive Dormand–Prince 5(4) with dense output.
-    Dopri5,
-}
-
-impl Method {
-    /// Parses `euler`, `rk4`, `dopri5`.
-    pub fn parse(s: &str) -> Option<Self> {
-        match s {
-            "euler" => Some(Method::Euler),
-            "rk4" => Some(Method::Rk4),
-            "dopri5" => Some(Method::Dopri5),
-            _ => None,
-        }
-    }
-}
-
-/// Solver and recording settings.
+/// The settings of a run's integration: the method, its step and tolerances, the recording
+/// interval, and the model options the engine applies where it builds the model.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Solver {
+pub struct SolverSettings {
     /// Method.
     pub method: Method,
     /// Fixed step (Euler, RK4) or recording interval base (DOPRI5) [s].
@@ -62,7 +39,7 @@ pub struct Solver {
     pub grade: f64,
 }
 
-impl Solver {
+impl SolverSettings {
     /// The model options these settings name (see [`crate::models::ModelOptions`]).
     pub fn model_options(&self) -> ModelOptions {
         ModelOptions {
@@ -74,7 +51,7 @@ impl Solver {
     }
 }
 
-impl Default for Solver {
+impl Default for SolverSettings {
     fn default() -> Self {
         Self {
             method: Method::Rk4,
@@ -125,8 +102,8 @@ pub enum Control {
 /// A complete run description (no I/O).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunSpec {
-    /// Solver and recording.
-    pub solver: Solver,
+    /// Integration and recording.
+    pub solver: SolverSettings,
     /// End time [s].
     pub duration: f64,
     /// Stop events.
