@@ -90,7 +90,7 @@ pub fn run(a: &ModelsArgs) -> Result<()> {
             // The units in one column, so that the descriptions line up.
             let unit_w =
                 i.states.iter().chain(i.inputs).map(|s| s.unit.chars().count() + 2).max().unwrap_or(0);
-            let unit = |s: &vdyn::models::Signal| format!("{:<unit_w$}", format!("[{}]", s.unit));
+            let unit = |s: &vdyn::models::Channel| format!("{:<unit_w$}", format!("[{}]", s.unit));
             t.heading(format!("States ({}, in order)", i.states.len()));
             for (k, s) in i.states.iter().enumerate() {
                 t.text(format!("{:>2} {}", k + 1, s.name), format!("{}  {}", unit(s), s.description));

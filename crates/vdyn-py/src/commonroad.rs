@@ -389,7 +389,7 @@ fn read_vector(
     out: &mut [f64],
     function: &str,
     what: &str,
-    signals: &[vdyn::models::Signal],
+    signals: &[vdyn::models::Channel],
 ) -> PyResult<()> {
     // The names are joined only for the message.
     let too_short = |len: usize| {

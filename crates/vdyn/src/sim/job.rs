@@ -164,7 +164,7 @@ pub fn prepare(scenario: &Scenario, vehicle: &Vehicle, origin: &str) -> Result<P
     let kind = ModelKind::from_name(&scenario.model).map_err(|e| invalid("model", e.to_string()))?;
     let info = kind.info();
     let names =
-        |signals: &[crate::models::Signal]| signals.iter().map(|s| s.name).collect::<Vec<_>>().join(", ");
+        |signals: &[crate::models::Channel]| signals.iter().map(|s| s.name).collect::<Vec<_>>().join(", ");
     if let Some(u) = &scenario.inputs
         && u.len() != info.inputs.len()
     {
