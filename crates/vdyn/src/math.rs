@@ -70,9 +70,9 @@ fn sin_cos_kernel(r: f64) -> (f64, f64) {
 }
 
 /// (sin x, cos x) for |x| ≤ [`SIN_COS_FAST_MAX`], without a fallback: the vectorisable core of
-/// [`sin_cos`].
+/// [`sin_cos`] and of the lane-wise [`crate::lanes::sin_cos`].
 #[inline(always)]
-fn sin_cos_reduced(x: f64) -> (f64, f64) {
+pub(crate) fn sin_cos_reduced(x: f64) -> (f64, f64) {
     let shifted = x * FRAC_2_PI + ROUND_MAGIC;
     let k = shifted - ROUND_MAGIC;
     let quadrant = shifted.to_bits() & 3;

@@ -1,0 +1,656 @@
+//! Elementary functions over lanes: sine, cosine, arctangent and the two-argument arctangent of
+//! `N` arguments at once, `[f64; N] -> [f64; N]`, for models evaluated for many vehicles in
+//! structure-of-arrays form ([`W`] lanes at a time).
+//!
+//! Every kernel is a branch-free function of one lane mapped over the array: choices are selects
+//! (bit masks formed from comparisons), table look-ups are by an index computed in integer
+//! arithmetic, so that LLVM turns the same code into vector instructions (eight `f64` in one
+//! AVX-512 register, four in AVX2) and a lane's result never depends on its neighbours. The
+//! arithmetic is plain IEEE multiplies, adds and divisions, without fused multiply-adds, so the
+//! results are the same bits whichever instruction set the loop is compiled for.
+//!
+//! # sin and cos
+//!
+//! The scalar kernel of [`crate::math::sin_cos`] (Cody–Waite reduction by π/2 in three parts,
+//! Taylor polynomials to r¹⁷ and r¹⁶ on |r| ≤ π/4), bit for bit: within 2 ulp of the platform's
+//! `sin` and `cos` up to |x| = [`SIN_COS_FAST_MAX`]. An array with an argument beyond that range
+//! takes one test for the whole array and a call of the platform's `sin_cos` for that lane only;
+//! NaN and ±∞ give NaN.
+//!
+//! # atan and atan2
+//!
+//! One kernel serves both, atan x being atan2(x, 1) (the same bits). With a = |y|, b = |x|:
+//!
+//! 1. t = min(a, b)/max(a, b) ∈ [0, 1]; the angle of (b, a) is atan t, or π/2 − atan t when
+//!    a > b, and the angle of (x, y) is that, or π minus it when x is negative (−0 included),
+//!    with the sign of y.
+//! 2. t = c + (t − c): with k the nearest integer to 16t and c = k/16 (c = 0 for k = 0 and 1),
+//!    atan t = atan c + atan s, s = (t − c)/(1 + tc), |s| ≤ 1/32 (|s| < 3/32 for c = 0). The
+//!    difference t − c is exact (Sterbenz: c/2 ≤ t ≤ 2c for k ≥ 2).
+//! 3. atan s by its Taylor series to s¹⁵: the first omitted term bounds the truncation error by
+//!    |s|¹⁷/17 < 2·10⁻¹⁸ |s|, far below half an ulp.
+//! 4. The base angle (atan c, π/2 − atan c, π − atan c or π/2 + atan c) comes from a table of
+//!    68 angles as pairs hi + lo (`tools/lanes_atan_table.py`, 60-digit arithmetic), and the
+//!    result is hi + (lo ± atan s).
+//!
+//! The error bound, before the final rounding: s carries at most 2.5·2⁻⁵³ relative error (the
+//! product and the sum in 1 + tc, the division), and |s| ≤ |result|/3 wherever c ≠ 0, so it
+//! contributes under 1.2·2⁻⁵³ relative to the result; the polynomial's rounding about as much
+//! again relative to atan s; the table's pair is exact to 2⁻¹⁰⁶. Together about 1.5 ulp of the
+//! result against the exact value, the platform's `atan`/`atan2` within 1 ulp of it, and the tests
+//! below measure the distance to the platform. Method: the classical table-driven reduction
+//! (Muller, *Elementary Functions*, 3rd ed., 2016, Ch. 6 and 11; Gal's accurate tables), with the
+//! step sizes and the series length chosen here for the bound above.
+//!
+//! The special values follow C99 Annex F as the platform's `atan2` does: atan2(±0, +0) = ±0,
+//! atan2(±0, −0) = ±π, atan2(y, ±0) = ±π/2 for y ≠ 0, atan2(±∞, ±∞) = ±π/4 or ±3π/4,
+//! atan2(y, +∞) = ±0 and atan2(y, −∞) = ±π for finite y, atan(±∞) = ±π/2; NaN in either argument
+//! gives NaN.
+
+pub use crate::math::SIN_COS_FAST_MAX;
+use crate::math::sin_cos_reduced;
+
+/// The batch width of the slice functions: eight `f64`, one AVX-512 register, two AVX2 ones.
+pub const W: usize = 8;
+
+/// 1.5·2⁵² (as in [`crate::math`]): adding it rounds to an integer held in the low bits.
+const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
+
+/// `a` where `m`, else `b`: a bit-mask blend, which vectorises as a select.
+#[inline(always)]
+fn select(m: bool, a: f64, b: f64) -> f64 {
+    let mask = 0u64.wrapping_sub(u64::from(m));
+    f64::from_bits((a.to_bits() & mask) | (b.to_bits() & !mask))
+}
+
+/// (sin x, cos x) lane by lane; see the module docs.
+#[inline(always)]
+pub fn sin_cos<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+    let (mut sin, mut cos) = ([0.0; N], [0.0; N]);
+    for ((s, c), &x) in sin.iter_mut().zip(cos.iter_mut()).zip(x.iter()) {
+        (*s, *c) = sin_cos_reduced(x);
+    }
+    // One test for the array (no short circuit: a vector compare); the platform's function only
+    // for a finite argument beyond the reduction's range.
+    let beyond = |x: f64| (x.abs() > SIN_COS_FAST_MAX) & x.is_finite();
+    if x.iter().fold(false, |any, &x| any | beyond(x)) {
+        for ((s, c), &x) in sin.iter_mut().zip(cos.iter_mut()).zip(x.iter()) {
+            if beyond(x) {
+                (*s, *c) = x.sin_cos();
+            }
+        }
+    }
+    (sin, cos)
+}
+
+/// sin x lane by lane.
+#[inline(always)]
+pub fn sin<const N: usize>(x: [f64; N]) -> [f64; N] {
+    sin_cos(x).0
+}
+
+/// cos x lane by lane.
+#[inline(always)]
+pub fn cos<const N: usize>(x: [f64; N]) -> [f64; N] {
+    sin_cos(x).1
+}
+
+/// atan x lane by lane (= atan2(x, 1)); see the module docs.
+#[inline(always)]
+pub fn atan<const N: usize>(x: [f64; N]) -> [f64; N] {
+    let mut out = [0.0; N];
+    for (o, &x) in out.iter_mut().zip(x.iter()) {
+        *o = atan2_one(x, 1.0);
+    }
+    out
+}
+
+/// atan2(y, x) lane by lane: the angle of the point (x, y) in (−π, π]; see the module docs.
+#[inline(always)]
+pub fn atan2<const N: usize>(y: [f64; N], x: [f64; N]) -> [f64; N] {
+    let mut out = [0.0; N];
+    for ((o, &y), &x) in out.iter_mut().zip(y.iter()).zip(x.iter()) {
+        *o = atan2_one(y, x);
+    }
+    out
+}
+
+// Taylor coefficients of atan s = s + s z (A1 + z A2 + …), z = s².
+const A1: f64 = -1.0 / 3.0;
+const A2: f64 = 1.0 / 5.0;
+const A3: f64 = -1.0 / 7.0;
+const A4: f64 = 1.0 / 9.0;
+const A5: f64 = -1.0 / 11.0;
+const A6: f64 = 1.0 / 13.0;
+const A7: f64 = -1.0 / 15.0;
+
+/// The branch-free atan2 of one lane.
+#[inline(always)]
+fn atan2_one(y: f64, x: f64) -> f64 {
+    let (a, b) = (y.abs(), x.abs());
+    let swap = a > b;
+    let (num, den) = (select(swap, b, a), select(swap, a, b));
+    let t = num / den;
+    // 0/0 and ∞/∞ (NaN in either argument keeps t NaN).
+    let t = select((den == 0.0) & (num == 0.0), 0.0, t);
+    let t = select((num == f64::INFINITY) & (den == f64::INFINITY), 1.0, t);
+    let shifted = t * 16.0 + ROUND_MAGIC;
+    let k = shifted.to_bits() & 31;
+    let c = select(k < 2, 0.0, (shifted - ROUND_MAGIC) * (1.0 / 16.0));
+    let s = (t - c) / (1.0 + t * c);
+    let z = s * s;
+    let (z2, z4) = (z * z, (z * z) * (z * z));
+    let p = (A1 + z * A2) + z2 * (A3 + z * A4) + z4 * ((A5 + z * A6) + z2 * A7);
+    let atan_s = s + s * z * p;
+    let negx = x.to_bits() >> 63;
+    let swap_bit = u64::from(swap);
+    // The base angles π/2 − atan c and π − atan c subtract atan s.
+    let atan_s = f64::from_bits(atan_s.to_bits() ^ ((swap_bit ^ negx) << 63));
+    let i = ((k | swap_bit << 5 | negx << 6) & 127) as usize;
+    (BASE_HI[i] + (BASE_LO[i] + atan_s)).copysign(y)
+}
+
+// Generated by `tools/lanes_atan_table.py`: base angles, entry k | swap << 5 | negx << 6.
+// The entries for c = 0 and c = 1 are the nearest doubles to π/4, π/2, π, as the constants are.
+#[allow(clippy::approx_constant)]
+const BASE_HI: [f64; 128] = [
+    0.0,
+    0.0,
+    0.12435499454676144,
+    0.18534794999569476,
+    0.24497866312686414,
+    0.3028848683749714,
+    0.35877067027057225,
+    0.4124104415973873,
+    0.4636476090008061,
+    0.5123894603107377,
+    0.5585993153435624,
+    0.6022873461349642,
+    0.6435011087932844,
+    0.6823165548747481,
+    0.7188299996216245,
+    0.7531512809621944,
+    0.7853981633974483,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    1.5707963267948966,
+    1.5707963267948966,
+    1.446441332248135,
+    1.3854483767992019,
+    1.3258176636680326,
+    1.2679114584199251,
+    1.2120256565243244,
+    1.1583858851975093,
+    1.1071487177940904,
+    1.0584068664841588,
+    1.0121970114513341,
+    0.9685089806599324,
+    0.9272952180016122,
+    0.8884797719201485,
+    0.8519663271732721,
+    0.8176450458327023,
+    0.7853981633974483,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    3.141592653589793,
+    3.141592653589793,
+    3.017237659043032,
+    2.9562447035940984,
+    2.896613990462929,
+    2.838707785214822,
+    2.782821983319221,
+    2.729182211992406,
+    2.677945044588987,
+    2.6292031932790554,
+    2.5829933382462307,
+    2.539305307454829,
+    2.498091544796509,
+    2.459276098715045,
+    2.4227626539681686,
+    2.388441372627599,
+    2.356194490192345,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    1.5707963267948966,
+    1.5707963267948966,
+    1.695151321341658,
+    1.7561442767905915,
+    1.8157749899217608,
+    1.873681195169868,
+    1.9295669970654687,
+    1.9832067683922838,
+    2.0344439357957027,
+    2.0831857871056343,
+    2.129395642138459,
+    2.173083672929861,
+    2.214297435588181,
+    2.2531128816696446,
+    2.289626326416521,
+    2.323947607757091,
+    2.356194490192345,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+];
+#[allow(clippy::approx_constant)]
+const BASE_LO: [f64; 128] = [
+    0.0,
+    0.0,
+    -3.1253241424539383e-18,
+    4.180692268843079e-18,
+    1.0698755618734451e-17,
+    -1.1010827903001369e-17,
+    -2.4623815582638635e-17,
+    -1.587652227770689e-17,
+    2.2698777452961687e-17,
+    -2.5462781472855804e-17,
+    -5.4556305485916264e-18,
+    2.950430737228402e-17,
+    1.5834785051444286e-17,
+    6.943223671560008e-18,
+    -2.1478388444456983e-17,
+    -2.4256934659182068e-17,
+    3.061616997868383e-17,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    6.123233995736766e-17,
+    6.123233995736766e-17,
+    9.211323971545052e-17,
+    1.540496457266753e-18,
+    -8.824429373951136e-17,
+    7.224316786036903e-17,
+    3.034500430874847e-17,
+    2.1597711003816724e-17,
+    9.40447137356638e-17,
+    8.669512143022346e-17,
+    6.668797050595929e-17,
+    3.172803258508363e-17,
+    4.5397554905923374e-17,
+    5.428911628580765e-17,
+    -2.831157406069101e-17,
+    -2.553302784596593e-17,
+    3.061616997868383e-17,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    1.2246467991473532e-16,
+    1.2246467991473532e-16,
+    -6.869902525221314e-17,
+    6.277283641463441e-17,
+    1.950326511428876e-16,
+    -8.856909710729462e-17,
+    9.157734426611613e-17,
+    -1.3921455396384692e-16,
+    1.5527705369303147e-16,
+    1.4792746138759113e-16,
+    1.2792031046332694e-16,
+    2.0398267500496694e-16,
+    -4.392407599224622e-18,
+    1.155214562431753e-16,
+    1.439430683591923e-16,
+    3.569931211140173e-17,
+    9.184850993605148e-17,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    6.123233995736766e-17,
+    6.123233995736766e-17,
+    3.0351440199284805e-17,
+    -1.0112042146756275e-16,
+    -1.133563127078463e-17,
+    5.022151205436629e-17,
+    9.211967560598685e-17,
+    1.0086696891091859e-16,
+    2.841996617907152e-17,
+    3.5769558484511857e-17,
+    5.577670940877603e-17,
+    -2.0285655132863968e-17,
+    1.880894274713276e-16,
+    6.817556362892767e-17,
+    3.975395151291068e-17,
+    1.4799770776070126e-16,
+    9.184850993605148e-17,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Distance in units in the last place, relative to the larger value (as in `math`'s tests).
+    fn ulps(a: f64, b: f64) -> f64 {
+        if a == b {
+            return 0.0;
+        }
+        let scale = f64::EPSILON * a.abs().max(b.abs()).max(f64::MIN_POSITIVE);
+        (a - b).abs() / scale
+    }
+
+    /// A seeded xorshift generator, for reproducible random samples.
+    struct Rng(u64);
+
+    impl Rng {
+        fn next(&mut self) -> u64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            self.0
+        }
+        /// Uniform in [0, 1).
+        fn unit(&mut self) -> f64 {
+            (self.next() >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// Applies a lane function to many arguments, W at a time (the last batch padded).
+    fn map(xs: &[f64], f: impl Fn([f64; W]) -> [f64; W]) -> Vec<f64> {
+        let mut out = Vec::with_capacity(xs.len());
+        for chunk in xs.chunks(W) {
+            let mut lane = [0.0; W];
+            lane.iter_mut().zip(chunk).for_each(|(l, &x)| *l = x);
+            out.extend_from_slice(&f(lane)[..chunk.len()]);
+        }
+        out
+    }
+
+    /// The arguments of the vehicle models' sines and cosines: |x| ≤ 10⁴, dense near zero, on a
+    /// uniform grid, next to the zeros k·π/2, and a seeded random sample.
+    fn sin_cos_arguments() -> Vec<f64> {
+        let mut xs = vec![0.0, -0.0, 1e-300, 5e-324];
+        for e in -300..=40 {
+            let base = 10f64.powf(e as f64 / 10.0);
+            for m in 0..20 {
+                let x = base * (1.0 + m as f64 / 20.0);
+                xs.extend([x, -x]);
+            }
+        }
+        for i in 0..=200_000 {
+            xs.push(-1e4 + 2e4 * i as f64 / 200_000.0);
+        }
+        for k in 1..=6_366 {
+            let x = k as f64 * std::f64::consts::FRAC_PI_2;
+            xs.extend([x, -x, x.next_up(), x.next_down()]);
+        }
+        let mut rng = Rng(0x2545_F491_4F6C_DD1D);
+        for _ in 0..200_000 {
+            xs.push((rng.unit() - 0.5) * 2e4);
+        }
+        xs
+    }
+
+    #[test]
+    fn lanes_sin_cos_within_two_ulp_of_the_platform() {
+        let xs = sin_cos_arguments();
+        let (sin_l, cos_l) = (map(&xs, sin), map(&xs, cos));
+        let (mut worst_s, mut worst_c) = (0.0_f64, 0.0_f64);
+        for ((&x, &s), &c) in xs.iter().zip(&sin_l).zip(&cos_l) {
+            let (es, ec) = (ulps(s, x.sin()), ulps(c, x.cos()));
+            assert!(es <= 2.0 && ec <= 2.0, "x = {x:e}: sin {es} ulp, cos {ec} ulp");
+            // The scalar kernel's bits.
+            assert_eq!((s, c), crate::math::sin_cos(x), "x = {x:e}");
+            worst_s = worst_s.max(es);
+            worst_c = worst_c.max(ec);
+        }
+        eprintln!("lanes sin_cos: worst {worst_s} ulp (sin), {worst_c} ulp (cos)");
+        assert_eq!(sin([-0.0; W])[3].to_bits(), (-0.0_f64).to_bits());
+    }
+
+    #[test]
+    fn lanes_sin_cos_beyond_the_range_and_non_finite() {
+        let x = [1.5e6, -3.0e9, 1.0, f64::MAX, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 2.0];
+        let (s, c) = sin_cos(x);
+        for i in 0..4 {
+            assert_eq!((s[i], c[i]), x[i].sin_cos(), "x = {:e}", x[i]);
+        }
+        assert_eq!((s[7], c[7]), crate::math::sin_cos(2.0));
+        for i in 4..7 {
+            assert!(s[i].is_nan() && c[i].is_nan(), "x = {}", x[i]);
+        }
+    }
+
+    /// Every magnitude of the finite doubles, both signs, dense where the reduction switches.
+    fn atan_arguments() -> Vec<f64> {
+        let mut xs = vec![0.0, -0.0, 5e-324, -5e-324, f64::MIN_POSITIVE, f64::MAX, -f64::MAX];
+        for e in -3070..=3080 {
+            let x = 10f64.powf(e as f64 / 10.0);
+            xs.extend([x, -x]);
+        }
+        for i in 0..=100_000 {
+            xs.push(-20.0 + 40.0 * i as f64 / 100_000.0);
+        }
+        // The table's steps k/16 and the midpoints (2k + 1)/32 between them, and their
+        // reciprocals (the arguments beyond 1).
+        for j in 0..=32 {
+            let t = j as f64 / 32.0;
+            for x in [t, 1.0 / t] {
+                let mut v = x;
+                let mut w = x;
+                for _ in 0..4 {
+                    xs.extend([v, w, -v, -w]);
+                    v = v.next_up();
+                    w = w.next_down();
+                }
+            }
+        }
+        // Random finite doubles (random bits) and random values of moderate size.
+        let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
+        while xs.len() < 700_000 {
+            let x = f64::from_bits(rng.next());
+            if x.is_finite() {
+                xs.push(x);
+            }
+            xs.push((rng.unit() - 0.5) * 200.0);
+        }
+        xs
+    }
+
+    #[test]
+    fn lanes_atan_within_two_ulp_of_the_platform() {
+        let xs = atan_arguments();
+        let mut worst = 0.0_f64;
+        for (&x, &a) in xs.iter().zip(&map(&xs, atan)) {
+            let e = ulps(a, x.atan());
+            assert!(e <= 2.0, "x = {x:e}: {a:e} against {:e} ({e} ulp)", x.atan());
+            assert_eq!(a.is_sign_negative(), x.is_sign_negative(), "x = {x:e}");
+            worst = worst.max(e);
+        }
+        eprintln!("lanes atan: worst {worst} ulp");
+        let a = atan([f64::INFINITY, f64::NEG_INFINITY, f64::NAN, 1.0, -1.0, 0.0, -0.0, 1e-310]);
+        assert_eq!(a[..2], [f64::INFINITY.atan(), f64::NEG_INFINITY.atan()]);
+        assert!(a[2].is_nan());
+        assert_eq!(a[3..5], [1f64.atan(), (-1f64).atan()]);
+        assert_eq!(a[5].to_bits(), 0);
+        assert_eq!(a[6].to_bits(), (-0.0_f64).to_bits());
+        assert_eq!(a[7], 1e-310);
+    }
+
+    #[test]
+    fn lanes_atan2_within_two_ulp_of_the_platform_in_every_quadrant() {
+        let mut rng = Rng(0xD1B5_4A32_D192_ED03);
+        let (mut ys, mut xs) = (Vec::new(), Vec::new());
+        // Points on circles of every radius (all angles), and pairs of independent magnitudes
+        // (ratios from underflow to overflow), each in all four quadrants.
+        for i in 0..100_000 {
+            let angle = (rng.unit() - 0.5) * 2.0 * std::f64::consts::PI;
+            let r = 10f64.powf((rng.unit() - 0.5) * 600.0);
+            ys.push(r * angle.sin());
+            xs.push(r * angle.cos());
+            let (y, x) = (10f64.powf((rng.unit() - 0.5) * 40.0), 10f64.powf((rng.unit() - 0.5) * 40.0));
+            let (sy, sx) = (if i & 1 == 0 { 1.0 } else { -1.0 }, if i & 2 == 0 { 1.0 } else { -1.0 });
+            ys.push(sy * y);
+            xs.push(sx * x);
+        }
+        // Directions on a fine grid of angles, with the two axes and the diagonals.
+        for i in 0..=20_000 {
+            let angle = -std::f64::consts::PI + 2.0 * std::f64::consts::PI * i as f64 / 20_000.0;
+            ys.push(angle.sin());
+            xs.push(angle.cos());
+        }
+        let mut worst = 0.0_f64;
+        for chunk in 0..ys.len() / W {
+            let y: [f64; W] = std::array::from_fn(|i| ys[chunk * W + i]);
+            let x: [f64; W] = std::array::from_fn(|i| xs[chunk * W + i]);
+            let out = atan2(y, x);
+            for i in 0..W {
+                let expected = y[i].atan2(x[i]);
+                let e = ulps(out[i], expected);
+                assert!(
+                    e <= 2.0,
+                    "atan2({:e}, {:e}) = {:e} against {expected:e} ({e} ulp)",
+                    y[i],
+                    x[i],
+                    out[i]
+                );
+                worst = worst.max(e);
+            }
+        }
+        eprintln!("lanes atan2: worst {worst} ulp");
+    }
+
+    #[test]
+    fn lanes_atan2_special_values_are_the_platforms() {
+        let values = [0.0, -0.0, 1.0, -1.0, 3e-320, -2.5e300, f64::INFINITY, f64::NEG_INFINITY, f64::NAN];
+        for &y in &values {
+            for &x in &values {
+                let out = atan2([y; W], [x; W])[5];
+                let expected = y.atan2(x);
+                if expected.is_nan() {
+                    assert!(out.is_nan(), "atan2({y}, {x}) = {out}");
+                } else {
+                    assert_eq!(
+                        out.to_bits(),
+                        expected.to_bits(),
+                        "atan2({y}, {x}) = {out} against {expected}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn lanes_a_lanes_result_does_not_depend_on_its_neighbours() {
+        let probes = [0.3, -7.25, 1e-8, 1234.5, -0.0, 40.0, f64::NAN, 2e6];
+        let neighbours = [0.0, f64::NAN, f64::INFINITY, -1e9, 0.7];
+        for &v in &probes {
+            let (s0, c0) = sin_cos([v; W]);
+            let (a0, b0) = (atan([v; W]), atan2([v; W], [-0.5; W]));
+            for lane in 0..W {
+                for &n in &neighbours {
+                    let mut x = [n; W];
+                    x[lane] = v;
+                    let (s, c) = sin_cos(x);
+                    let mut xx = [n; W];
+                    xx[lane] = -0.5;
+                    let (a, b) = (atan(x), atan2(x, xx));
+                    for (got, want) in
+                        [(s[lane], s0[0]), (c[lane], c0[0]), (a[lane], a0[0]), (b[lane], b0[0])]
+                    {
+                        assert_eq!(got.to_bits(), want.to_bits(), "v = {v}, lane {lane}, neighbours {n}");
+                    }
+                }
+            }
+        }
+    }
+}
