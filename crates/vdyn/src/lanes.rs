@@ -46,6 +46,18 @@
 //! atan2(±0, −0) = ±π, atan2(y, ±0) = ±π/2 for y ≠ 0, atan2(±∞, ±∞) = ±π/4 or ±3π/4,
 //! atan2(y, +∞) = ±0 and atan2(y, −∞) = ±π for finite y, atan(±∞) = ±π/2; NaN in either argument
 //! gives NaN.
+//!
+//! # Slices and runtime dispatch
+//!
+//! [`sin_cos_slice`], [`atan_slice`] and [`atan2_slice`] run the kernels over slices, [`W`] lanes
+//! at a time, the last partial batch padded (no scalar tail, so an argument's result does not
+//! depend on the slice's length or its position in it). Each is compiled three times by the
+//! `multiversion` crate, for x86-64-v4 (AVX-512), x86-64-v3 (AVX2 and FMA) and the baseline
+//! x86-64, and the first call picks the best level the CPU has. vdyn itself stays safe Rust
+//! (`unsafe_code` is forbidden in the workspace): the calls of the feature-specific clones, which
+//! are `unsafe`, are in `multiversion`'s expansion after its feature checks. Without fused
+//! multiply-adds in the kernels the three levels give the same bits (tested in every build; in an
+//! optimised one, `cargo test --release`, the clones are the vectorised code).
 
 pub use crate::math::SIN_COS_FAST_MAX;
 use crate::math::sin_cos_reduced;
@@ -113,6 +125,144 @@ pub fn atan2<const N: usize>(y: [f64; N], x: [f64; N]) -> [f64; N] {
         *o = atan2_one(y, x);
     }
     out
+}
+
+/// The slices given to a slice function have different lengths.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("{function}: {input} arguments but an output slice of {output} values")]
+pub struct LengthMismatch {
+    /// The slice function.
+    pub function: &'static str,
+    /// The number of arguments.
+    pub input: usize,
+    /// The length of the first output (or second argument) slice that differs.
+    pub output: usize,
+}
+
+fn check(function: &'static str, input: usize, others: &[usize]) -> Result<(), LengthMismatch> {
+    match others.iter().find(|&&n| n != input) {
+        Some(&output) => Err(LengthMismatch { function, input, output }),
+        None => Ok(()),
+    }
+}
+
+/// The last, partial batch padded with zeros: every argument goes through the same lane code.
+#[inline(always)]
+fn pad(tail: &[f64]) -> [f64; W] {
+    let mut lane = [0.0; W];
+    lane.iter_mut().zip(tail).for_each(|(l, &t)| *l = t);
+    lane
+}
+
+#[inline(always)]
+fn fill(out: &mut [f64], lane: &[f64; W]) {
+    out.iter_mut().zip(lane).for_each(|(o, &v)| *o = v);
+}
+
+#[inline(always)]
+fn sin_cos_batches(x: &[f64], sin: &mut [f64], cos: &mut [f64]) {
+    let (xb, xt) = x.as_chunks::<W>();
+    let (sb, st) = sin.as_chunks_mut::<W>();
+    let (cb, ct) = cos.as_chunks_mut::<W>();
+    for ((x, s), c) in xb.iter().zip(sb).zip(cb) {
+        (*s, *c) = sin_cos(*x);
+    }
+    let (s, c) = sin_cos(pad(xt));
+    fill(st, &s);
+    fill(ct, &c);
+}
+
+#[inline(always)]
+fn atan_batches(x: &[f64], out: &mut [f64]) {
+    let (xb, xt) = x.as_chunks::<W>();
+    let (ob, ot) = out.as_chunks_mut::<W>();
+    for (x, o) in xb.iter().zip(ob) {
+        *o = atan(*x);
+    }
+    fill(ot, &atan(pad(xt)));
+}
+
+#[inline(always)]
+fn atan2_batches(y: &[f64], x: &[f64], out: &mut [f64]) {
+    let (yb, yt) = y.as_chunks::<W>();
+    let (xb, xt) = x.as_chunks::<W>();
+    let (ob, ot) = out.as_chunks_mut::<W>();
+    for ((y, x), o) in yb.iter().zip(xb).zip(ob) {
+        *o = atan2(*y, *x);
+    }
+    fill(ot, &atan2(pad(yt), pad(xt)));
+}
+
+/// A slice function compiled for each dispatch level: `$best` chooses at run time between
+/// x86-64-v4 (AVX-512; `multiversion` asks for Ice Lake's extensions too, so older AVX-512 CPUs
+/// take v3), x86-64-v3 (AVX2) and the baseline; `$v3` (v3 or the baseline) and `$baseline` are
+/// the lower levels, for the tests that compare the levels bit for bit.
+macro_rules! dispatched {
+    ($best:ident, $v3:ident, $baseline:ident, $batches:ident, ($($a:ident: $t:ty),*)) => {
+        #[multiversion::multiversion(targets(
+            "x86_64+avx+avx2+avx512bw+avx512cd+avx512dq+avx512f+avx512vl+bmi1+bmi2+fma+lzcnt+movbe+popcnt",
+            "x86_64+avx+avx2+bmi1+bmi2+fma+lzcnt+movbe+popcnt",
+        ))]
+        fn $best($($a: $t),*) {
+            $batches($($a),*)
+        }
+        #[cfg(test)]
+        #[multiversion::multiversion(targets("x86_64+avx+avx2+bmi1+bmi2+fma+lzcnt+movbe+popcnt"))]
+        fn $v3($($a: $t),*) {
+            $batches($($a),*)
+        }
+        #[cfg(test)]
+        fn $baseline($($a: $t),*) {
+            $batches($($a),*)
+        }
+    };
+}
+
+dispatched!(sin_cos_best, sin_cos_v3, sin_cos_baseline, sin_cos_batches, (x: &[f64], sin: &mut [f64], cos: &mut [f64]));
+dispatched!(atan_best, atan_v3, atan_baseline, atan_batches, (x: &[f64], out: &mut [f64]));
+dispatched!(atan2_best, atan2_v3, atan2_baseline, atan2_batches, (y: &[f64], x: &[f64], out: &mut [f64]));
+
+/// sin and cos of every argument, [`W`] at a time with the widest vector instructions the CPU
+/// has (chosen once, at the first call). The results are the bits of [`sin_cos`] at every
+/// dispatch level, whatever the slice's length or an argument's position in it.
+///
+/// # Errors
+///
+/// [`LengthMismatch`] when `sin` or `cos` is not as long as `x`.
+///
+/// ```
+/// let x = [0.0, 1.0, -2.5];
+/// let (mut s, mut c) = ([0.0; 3], [0.0; 3]);
+/// vdyn::lanes::sin_cos_slice(&x, &mut s, &mut c)?;
+/// assert!((s[1] - 1f64.sin()).abs() < 1e-15 && c[0] == 1.0);
+/// # Ok::<(), vdyn::lanes::LengthMismatch>(())
+/// ```
+pub fn sin_cos_slice(x: &[f64], sin: &mut [f64], cos: &mut [f64]) -> Result<(), LengthMismatch> {
+    check("sin_cos_slice", x.len(), &[sin.len(), cos.len()])?;
+    sin_cos_best(x, sin, cos);
+    Ok(())
+}
+
+/// atan of every argument, as [`sin_cos_slice`] dispatches.
+///
+/// # Errors
+///
+/// [`LengthMismatch`] when `out` is not as long as `x`.
+pub fn atan_slice(x: &[f64], out: &mut [f64]) -> Result<(), LengthMismatch> {
+    check("atan_slice", x.len(), &[out.len()])?;
+    atan_best(x, out);
+    Ok(())
+}
+
+/// atan2(y, x) of every pair, as [`sin_cos_slice`] dispatches.
+///
+/// # Errors
+///
+/// [`LengthMismatch`] when `x` or `out` is not as long as `y`.
+pub fn atan2_slice(y: &[f64], x: &[f64], out: &mut [f64]) -> Result<(), LengthMismatch> {
+    check("atan2_slice", y.len(), &[x.len(), out.len()])?;
+    atan2_best(y, x, out);
+    Ok(())
 }
 
 // Taylor coefficients of atan s = s + s z (A1 + z A2 + …), z = s².
@@ -652,5 +802,102 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// Arguments for the slice functions: ordinary values, the special ones, and some beyond
+    /// the sine's reduction range.
+    fn slice_arguments(n: usize) -> Vec<f64> {
+        let mut rng = Rng(0xA076_1D64_78BD_642F);
+        let special = [0.0, -0.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 3e7, -1e300, 5e-324];
+        (0..n)
+            .map(|i| match i % 17 {
+                3 => special[(i / 17) % special.len()],
+                5 => f64::from_bits(rng.next()),
+                _ => (rng.unit() - 0.5) * 2e4,
+            })
+            .collect()
+    }
+
+    type SinCosFn = fn(&[f64], &mut [f64], &mut [f64]);
+    type AtanFn = fn(&[f64], &mut [f64]);
+    type Atan2Fn = fn(&[f64], &[f64], &mut [f64]);
+
+    fn same_bits(a: &[f64], b: &[f64]) -> bool {
+        a.len() == b.len() && a.iter().zip(b).all(|(a, b)| a.to_bits() == b.to_bits())
+    }
+
+    #[test]
+    fn lanes_every_dispatch_level_gives_the_same_bits() {
+        eprintln!(
+            "CPU: avx512f {}, avx512vbmi2 {}, avx2 {}, fma {}",
+            std::arch::is_x86_feature_detected!("avx512f"),
+            std::arch::is_x86_feature_detected!("avx512vbmi2"),
+            std::arch::is_x86_feature_detected!("avx2"),
+            std::arch::is_x86_feature_detected!("fma"),
+        );
+        let n = 4096 + 5;
+        let (x, y) = (slice_arguments(n), slice_arguments(n + 1)[1..].to_vec());
+        let sin_cos_levels: [(&str, SinCosFn); 3] =
+            [("dispatched", sin_cos_best), ("v3", sin_cos_v3), ("baseline", sin_cos_baseline)];
+        let atan2_levels: [(&str, Atan2Fn); 3] =
+            [("dispatched", atan2_best), ("v3", atan2_v3), ("baseline", atan2_baseline)];
+        let atan_levels: [(&str, AtanFn); 3] =
+            [("dispatched", atan_best), ("v3", atan_v3), ("baseline", atan_baseline)];
+        // The lane functions one argument at a time: the reference bits.
+        let one = |f: &dyn Fn([f64; W]) -> [f64; W], v: f64| f([v; W])[0];
+        let want_s: Vec<f64> = x.iter().map(|&v| one(&sin, v)).collect();
+        let want_c: Vec<f64> = x.iter().map(|&v| one(&cos, v)).collect();
+        let want_a: Vec<f64> = x.iter().map(|&v| one(&atan, v)).collect();
+        let want_a2: Vec<f64> = y.iter().zip(&x).map(|(&y, &x)| atan2([y; W], [x; W])[0]).collect();
+        for (level, f) in sin_cos_levels {
+            let (mut s, mut c) = (vec![0.0; n], vec![0.0; n]);
+            f(&x, &mut s, &mut c);
+            assert!(same_bits(&s, &want_s) && same_bits(&c, &want_c), "sin_cos, {level}");
+        }
+        for (level, f) in atan_levels {
+            let mut a = vec![0.0; n];
+            f(&x, &mut a);
+            assert!(same_bits(&a, &want_a), "atan, {level}");
+        }
+        for (level, f) in atan2_levels {
+            let mut a = vec![0.0; n];
+            f(&y, &x, &mut a);
+            assert!(same_bits(&a, &want_a2), "atan2, {level}");
+        }
+    }
+
+    #[test]
+    fn lanes_slice_results_do_not_depend_on_length_or_position() {
+        let x = slice_arguments(3 * W + 3);
+        let mut want = vec![0.0; x.len()];
+        atan_slice(&x, &mut want).unwrap_or_default();
+        let (mut want_s, mut want_c) = (vec![0.0; x.len()], vec![0.0; x.len()]);
+        sin_cos_slice(&x, &mut want_s, &mut want_c).unwrap_or_default();
+        // Every window of every length, so each argument sits at each lane position, in full
+        // batches and in the padded last one.
+        for start in 0..x.len() {
+            for len in 0..=x.len() - start {
+                let window = &x[start..start + len];
+                let mut a = vec![0.0; len];
+                atan_slice(window, &mut a).unwrap_or_default();
+                assert!(same_bits(&a, &want[start..start + len]), "atan, [{start}; {len}]");
+                let (mut s, mut c) = (vec![0.0; len], vec![0.0; len]);
+                sin_cos_slice(window, &mut s, &mut c).unwrap_or_default();
+                assert!(same_bits(&s, &want_s[start..start + len]), "sin, [{start}; {len}]");
+                assert!(same_bits(&c, &want_c[start..start + len]), "cos, [{start}; {len}]");
+            }
+        }
+    }
+
+    #[test]
+    fn lanes_slice_lengths_are_checked() {
+        let (x, mut a, mut b) = ([1.0; 5], [0.0; 5], [0.0; 4]);
+        let err = sin_cos_slice(&x, &mut a, &mut b);
+        assert_eq!(err, Err(LengthMismatch { function: "sin_cos_slice", input: 5, output: 4 }));
+        assert!(atan_slice(&x, &mut b).is_err());
+        assert!(atan2_slice(&x, &b, &mut a).is_err());
+        assert!(atan2_slice(&x, &x, &mut a).is_ok());
+        assert_eq!(a[2], atan2([1.0; W], [1.0; W])[0]);
+        assert!(atan_slice(&[], &mut []).is_ok());
     }
 }
