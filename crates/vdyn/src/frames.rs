@@ -182,6 +182,8 @@ pub enum Convention {
     Iso,
 }
 
+crate::suggest::named_choices!(Convention, "convention", { Sae => "sae", Iso => "iso" });
+
 impl Convention {
     /// Converts a vector (position, velocity, force, or an angular vector such as ω) between SAE
     /// and ISO axes. The map is a rotation by 180° about x, so it is its own inverse and also maps
@@ -227,6 +229,8 @@ pub enum Axes {
     /// The earth axes.
     Earth,
 }
+
+crate::suggest::named_choices!(Axes, "axes", { Body => "body", Earth => "earth" });
 
 /// A vector given in `from` axes as components in `to` axes, with the Euler angles and the
 /// vector both in `convention`'s axes (ISO inputs are mirrored to SAE, rotated, and mirrored

@@ -72,6 +72,54 @@ pub fn improve_unknown_field_message(message: &str) -> String {
     }
 }
 
+/// A name that is none of a choice's names (`FromStr` of the library's named choices: axes,
+/// shapes, Magic Formula versions, drive layouts …), with the names it could be and the nearest.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{key}: unknown value `{value}` (expected one of: {expected}){hint}")]
+pub struct UnknownName {
+    /// The key or option the name was given for (`convention`, `powertrain.drive` …).
+    pub key: &'static str,
+    /// The name given.
+    pub value: String,
+    /// The names it could be, comma-separated.
+    pub expected: String,
+    hint: String,
+}
+
+impl UnknownName {
+    /// `value` given for `key`, which takes one of `names`.
+    pub fn new(key: &'static str, value: &str, names: &[&str]) -> Self {
+        let expected = names.join(", ");
+        UnknownName { key, value: value.to_string(), hint: hint_among(value, &expected), expected }
+    }
+}
+
+/// `FromStr` and `Display` for an enum of unit variants, from one table of (variant, name): the
+/// name a file, a flag or a binding writes. Parsing trims the text; an unknown name is an
+/// [`UnknownName`] naming `key`.
+macro_rules! named_choices {
+    ($ty:ident, $key:literal, { $($variant:ident => $name:literal),+ $(,)? }) => {
+        impl std::str::FromStr for $ty {
+            type Err = $crate::suggest::UnknownName;
+            fn from_str(s: &str) -> Result<Self, Self::Err> {
+                match s.trim() {
+                    $($name => Ok($ty::$variant),)+
+                    other => Err($crate::suggest::UnknownName::new($key, other, &[$($name),+])),
+                }
+            }
+        }
+
+        impl std::fmt::Display for $ty {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str(match self {
+                    $($ty::$variant => $name,)+
+                })
+            }
+        }
+    };
+}
+pub(crate) use named_choices;
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -154,5 +202,77 @@ mod toml_tests {
         assert!(msg.starts_with("run.toml:2:1: unknown key `duraton`, did you mean `duration`?"), "{msg}");
         assert!(!msg.contains('\n'));
         assert_eq!(line_column("ab\ncd", 4), (2, 2));
+    }
+
+    /// Every named choice reads back from its `Display` text, and agrees with its serde name
+    /// where it has one (the names files and JSON use).
+    #[test]
+    fn named_choices_round_trip() {
+        use crate::frames::{Axes, Convention};
+        use crate::models::rigid6::DrivenAxle;
+        use crate::performance::powertrain::{DriveLayout, ShiftPolicy};
+        use crate::statics::{LimitedBy, LoadLaw, Shape};
+        use crate::tire::magic_formula::{MfVersion, TireSide};
+        use crate::tire::pac2002::Pac2002Variant;
+        fn round_trip<T>(all: &[T])
+        where
+            T: std::str::FromStr + std::fmt::Display + PartialEq + std::fmt::Debug,
+            T::Err: std::fmt::Debug,
+        {
+            for v in all {
+                assert_eq!(&v.to_string().parse::<T>().unwrap(), v);
+                assert_eq!(&format!("  {v} ").parse::<T>().unwrap(), v, "trimmed");
+            }
+        }
+        fn serde_name<T: serde::Serialize + std::fmt::Display>(all: &[T]) {
+            for v in all {
+                assert_eq!(serde_json::to_value(v).unwrap(), serde_json::json!(v.to_string()));
+            }
+        }
+        round_trip(&[Convention::Sae, Convention::Iso]);
+        serde_name(&[Convention::Sae, Convention::Iso]);
+        round_trip(&[Axes::Body, Axes::Earth]);
+        serde_name(&[Axes::Body, Axes::Earth]);
+        let shapes = [Shape::Disk, Shape::Ring, Shape::Sphere, Shape::Shell];
+        round_trip(&shapes);
+        serde_name(&shapes);
+        round_trip(&[LoadLaw::StaticallyDeterminate, LoadLaw::EqualStiffness]);
+        serde_name(&[LoadLaw::StaticallyDeterminate, LoadLaw::EqualStiffness]);
+        round_trip(&[LimitedBy::Traction, LimitedBy::Tipping]);
+        serde_name(&[LimitedBy::Traction, LimitedBy::Tipping]);
+        round_trip(&[MfVersion::Mf52, MfVersion::Mf61, MfVersion::Mf62]);
+        assert_eq!(MfVersion::Mf61.to_string(), MfVersion::Mf61.label());
+        round_trip(&[TireSide::Left, TireSide::Right]);
+        serde_name(&[TireSide::Left, TireSide::Right]);
+        round_trip(&[Pac2002Variant::CommonRoad, Pac2002Variant::Standard]);
+        serde_name(&[Pac2002Variant::CommonRoad, Pac2002Variant::Standard]);
+        for v in [Pac2002Variant::CommonRoad, Pac2002Variant::Standard] {
+            assert_eq!(Pac2002Variant::parse(&v.to_string()), Some(v));
+        }
+        round_trip(&[DrivenAxle::Front, DrivenAxle::Rear]);
+        round_trip(&[DriveLayout::Fwd, DriveLayout::Rwd, DriveLayout::Awd { front_share: None }]);
+        round_trip(&[ShiftPolicy::MaxPower, ShiftPolicy::RevLimit, ShiftPolicy::EngineSpeed(680.5)]);
+        // An engine speed in other units is converted to rad/s (6000 rpm = 200π rad/s).
+        let ShiftPolicy::EngineSpeed(w) = "6000rpm".parse().unwrap() else { panic!("not a speed") };
+        assert!((w - 200.0 * std::f64::consts::PI).abs() < 1e-9, "{w}");
+    }
+
+    #[test]
+    fn an_unknown_choice_names_its_key_the_names_and_the_nearest() {
+        let e = "isp".parse::<crate::frames::Convention>().unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "convention: unknown value `isp` (expected one of: sae, iso), did you mean `iso`?"
+        );
+        let e = "sphear".parse::<crate::statics::Shape>().unwrap_err().to_string();
+        assert!(
+            e.starts_with("shape: unknown value `sphear`") && e.ends_with("did you mean `sphere`?"),
+            "{e}"
+        );
+        let e = "7.0".parse::<crate::tire::magic_formula::MfVersion>().unwrap_err().to_string();
+        assert!(e.contains("expected one of: 5.2, 6.1, 6.2"), "{e}");
+        let e = "fast".parse::<crate::performance::powertrain::ShiftPolicy>().unwrap_err().to_string();
+        assert!(e.contains("`max-power`") && e.contains("`rev-limit`"), "{e}");
+        assert!("hybrid".parse::<crate::performance::powertrain::DriveLayout>().is_err());
     }
 }

@@ -268,6 +268,8 @@ pub enum DrivenAxle {
     Rear,
 }
 
+crate::suggest::named_choices!(DrivenAxle, "driven_axle", { Front => "front", Rear => "rear" });
+
 /// The lecture's 1-DOF reduction: straight-line acceleration at the traction limit with pitch,
 /// roll and yaw locked (Ω = 0), the driven axle transmitting μ times its load.
 ///

@@ -86,6 +86,21 @@ impl DriveLayout {
     }
 }
 
+impl std::fmt::Display for DriveLayout {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for DriveLayout {
+    type Err = PerformanceError;
+    /// `fwd`, `rwd` or `awd` (all-wheel drive with the ideal distribution; a fixed split is
+    /// [`DriveLayout::parse`]'s second argument).
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        DriveLayout::parse(s, None)
+    }
+}
+
 /// One point of the full-load torque curve.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -127,6 +142,35 @@ impl Serialize for ShiftPolicy {
     }
 }
 
+/// A shift policy that is neither a name nor an engine speed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{0}; or `max-power` (shift at the speed of maximum power) or `rev-limit`")]
+pub struct ShiftPolicyError(pub crate::units::UnitError);
+
+impl std::fmt::Display for ShiftPolicy {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.describe())
+    }
+}
+
+impl std::str::FromStr for ShiftPolicy {
+    type Err = ShiftPolicyError;
+    /// `max-power`, `rev-limit`, or an engine speed with its unit (`6500rpm`, `680 rad/s`).
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.trim() {
+            "max-power" => Ok(ShiftPolicy::MaxPower),
+            "rev-limit" => Ok(ShiftPolicy::RevLimit),
+            other => crate::units::parse_quantity(
+                other,
+                crate::units::Dimension::AngularVelocity,
+                &crate::units::UnitContext::default(),
+            )
+            .map(ShiftPolicy::EngineSpeed)
+            .map_err(ShiftPolicyError),
+        }
+    }
+}
+
 fn shift_policy<'de, D: Deserializer<'de>>(d: D) -> Result<Option<ShiftPolicy>, D::Error> {
     #[derive(Deserialize)]
     #[serde(untagged)]
@@ -138,22 +182,7 @@ fn shift_policy<'de, D: Deserializer<'de>>(d: D) -> Result<Option<ShiftPolicy>, 
     let policy = match Raw::deserialize(d)? {
         Raw::Float(x) => ShiftPolicy::EngineSpeed(x),
         Raw::Int(i) => ShiftPolicy::EngineSpeed(i as f64),
-        Raw::Text(t) => match t.trim() {
-            "max-power" => ShiftPolicy::MaxPower,
-            "rev-limit" => ShiftPolicy::RevLimit,
-            other => ShiftPolicy::EngineSpeed(
-                crate::units::parse_quantity(
-                    other,
-                    crate::units::Dimension::AngularVelocity,
-                    &crate::units::UnitContext::default(),
-                )
-                .map_err(|e| {
-                    serde::de::Error::custom(format!(
-                        "{e}; or `max-power` (shift at the speed of maximum power) or `rev-limit`"
-                    ))
-                })?,
-            ),
-        },
+        Raw::Text(t) => t.parse().map_err(serde::de::Error::custom)?,
     };
     Ok(Some(policy))
 }

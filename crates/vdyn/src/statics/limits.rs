@@ -51,6 +51,8 @@ pub enum LimitedBy {
     Tipping,
 }
 
+crate::suggest::named_choices!(LimitedBy, "limited_by", { Traction => "traction", Tipping => "tipping" });
+
 /// One limit and the axle loads there.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Limit {

@@ -64,6 +64,8 @@ pub enum Shape {
     Shell,
 }
 
+crate::suggest::named_choices!(Shape, "shape", { Disk => "disk", Ring => "ring", Sphere => "sphere", Shell => "shell" });
+
 impl Shape {
     /// k = J / (m R²).
     pub fn inertia_factor(self) -> f64 {

@@ -72,6 +72,11 @@ pub enum LoadLaw {
     EqualStiffness,
 }
 
+crate::suggest::named_choices!(LoadLaw, "law", {
+    StaticallyDeterminate => "statically_determinate",
+    EqualStiffness => "equal_stiffness",
+});
+
 /// The conditions of a wheel-load analysis (SI; the signs of the module docs).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct WheelLoadCase {

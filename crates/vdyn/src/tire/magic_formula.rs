@@ -74,6 +74,8 @@ pub enum MfVersion {
     Mf62,
 }
 
+crate::suggest::named_choices!(MfVersion, "mf_version", { Mf52 => "5.2", Mf61 => "6.1", Mf62 => "6.2" });
+
 impl MfVersion {
     /// `5.2`, `6.1` or `6.2`.
     pub fn label(self) -> &'static str {
@@ -94,6 +96,8 @@ pub enum TireSide {
     /// Right.
     Right,
 }
+
+crate::suggest::named_choices!(TireSide, "side", { Left => "left", Right => "right" });
 
 macro_rules! coefficients {
     ($( $section:literal { $( $field:ident $key:literal = $default:expr ),* $(,)? } )*) => {

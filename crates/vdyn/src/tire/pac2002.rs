@@ -199,6 +199,8 @@ pub enum Pac2002Variant {
     Standard,
 }
 
+crate::suggest::named_choices!(Pac2002Variant, "variant", { CommonRoad => "commonroad", Standard => "standard" });
+
 impl Pac2002Variant {
     /// The names, for help texts and errors.
     pub const NAMES: &'static str = "commonroad, standard";
