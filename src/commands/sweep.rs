@@ -111,15 +111,9 @@ pub struct SweepArgs {
     /// Run only shard K of N (`K/N`, 1-based).
     #[arg(long, value_name = "K/N")]
     shard: Option<String>,
-    /// Summary CSV (`-` for stdout).
-    #[arg(
-        short = 'o',
-        long = "output",
-        value_name = "FILE",
-        default_value = "-",
-        allow_hyphen_values = true
-    )]
-    output: PathBuf,
+    /// Summary CSV (`-` for stdout, the default; with --json, only a file given here).
+    #[arg(short = 'o', long = "output", value_name = "FILE", allow_hyphen_values = true)]
+    output: Option<PathBuf>,
     /// Also write each run's CSV into DIR (run-000042.csv).
     #[arg(long, value_name = "DIR")]
     keep_runs: Option<PathBuf>,
@@ -296,8 +290,13 @@ pub fn run(a: &SweepArgs, edge: &Edge) -> Result<()> {
         }
     })?;
     let shard = a.shard.as_deref().map(Shard::parse).transpose().map_err(with_flag)?.unwrap_or(Shard::ALL);
+    // With --json the JSON is stdout's; the CSV goes only to a file named with -o.
+    if a.json && a.output.as_deref().is_some_and(|o| o.as_os_str() == "-") {
+        bail!("--json: -o - also writes to standard output; give -o a file, or leave out -o");
+    }
+    let output = a.output.clone().unwrap_or_else(|| PathBuf::from("-"));
     // A missing output directory fails now, not after the whole sweep has run.
-    crate::outfile::check_path("--output", &a.output)?;
+    crate::outfile::check_path("--output", &output)?;
     if let Some(dir) = &a.keep_runs {
         std::fs::create_dir_all(dir)
             .with_context(|| format!("--keep-runs: cannot create `{}`", dir.display()))?;
@@ -331,9 +330,9 @@ pub fn run(a: &SweepArgs, edge: &Edge) -> Result<()> {
     let result = pool.install(|| vdyn::sweep::run(&sweep, &SweepOptions { shard }, &observer));
     progress.finish_and_clear();
 
-    let to_stdout = a.output.as_os_str() == "-";
+    let to_stdout = output.as_os_str() == "-";
     if !(a.json && to_stdout) {
-        crate::outfile::write_path("--output", &a.output, result.to_csv())?;
+        crate::outfile::write_path("--output", &output, result.to_csv())?;
     }
     let written = result.members.len();
     let failed = result.members.iter().filter(|m| m.outcome.is_err()).count();
@@ -363,7 +362,7 @@ pub fn run(a: &SweepArgs, edge: &Edge) -> Result<()> {
         bail!(
             "interrupted: {written} of {} runs finished and written to `{}`",
             result.planned,
-            a.output.display()
+            output.display()
         );
     }
     if !to_stdout {
@@ -374,11 +373,11 @@ pub fn run(a: &SweepArgs, edge: &Edge) -> Result<()> {
             shard.count,
             result.total,
             vdyn::suggest::count(threads, "thread"),
-            a.output.display()
+            output.display()
         );
     }
     if failed > 0 {
-        let output = if to_stdout { "the output".to_string() } else { format!("`{}`", a.output.display()) };
+        let output = if to_stdout { "the output".to_string() } else { format!("`{}`", output.display()) };
         return Err(SomeRunsFailed { failed, written, output }.into());
     }
     Ok(())

@@ -3,7 +3,7 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used, reason = "tests fail loudly on broken fixtures")]
 
-use crate::util::{fails_with, scratch, vdyn};
+use crate::util::{fails_with, json, scratch, vdyn};
 
 /// `vdyn sweep args…` must fail with a one-line message naming every needle.
 fn fails(args: &[&str], needles: &[&str]) {
@@ -272,4 +272,20 @@ fn a_sweep_files_bad_variation_is_named_by_its_line_and_column() {
         );
         fails_with(&["sweep".as_ref(), file.as_os_str(), "-o".as_ref(), "-".as_ref()], &[&at]);
     }
+}
+
+#[test]
+fn json_and_a_csv_on_stdout_is_an_error_and_json_alone_writes_no_csv() {
+    let mut args = vec!["sweep"];
+    args.extend(KS);
+    args.extend(["--vary", "init.v=10m/s..20m/s", "--runs", "2", "--json"]);
+    // Both would write to standard output.
+    let mut both = args.clone();
+    both.extend(["-o", "-"]);
+    fails_with(&both, &["--json", "-o -", "standard output"]);
+    // Without -o the JSON alone is stdout: it parses whole, with both runs (v = 10 and 20 m/s).
+    let v = json(&args);
+    let speeds: Vec<f64> =
+        v["rows"].as_array().unwrap().iter().map(|r| r["values"][0].as_f64().unwrap()).collect();
+    assert_eq!(speeds, [10.0, 20.0]);
 }
