@@ -14,7 +14,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 use vdyn::sweep::{
     DEFAULT_RUNS, DEFAULT_SEED, METRICS, Sweep, SweepError, SweepFile, SweepObserver, SweepOptions,
-    SweepResult,
+    SweepResult, VarySpec,
 };
 
 /// How often the calling thread looks for a pending Python signal (Ctrl-C) while a sweep runs.
@@ -71,6 +71,26 @@ fn read_plan(py: Python<'_>, plan: &Bound<'_, PyAny>) -> PyResult<(SweepFile, Op
         {
             // A path object (`pathlib.Path`), as its text.
             d.set_item("scenario", path.display().to_string())?;
+        }
+        // `vary` entries may be written as for `vdyn sweep --vary`: "NAME=LO..HI".
+        if let Some(vary) = d.get_item("vary")?
+            && let Ok(list) = vary.cast::<PyList>()
+        {
+            let entries = PyList::empty(py);
+            for entry in list.iter() {
+                match entry.cast::<PyString>() {
+                    Ok(text) => {
+                        let spec = VarySpec::parse(&text.to_cow()?).map_err(plan_error)?;
+                        let table = PyDict::new(py);
+                        table.set_item("name", spec.name)?;
+                        table.set_item("lo", spec.lo)?;
+                        table.set_item("hi", spec.hi)?;
+                        entries.append(table)?;
+                    }
+                    Err(_) => entries.append(entry)?,
+                }
+            }
+            d.set_item("vary", entries)?;
         }
         let value = vehicle::from_python(d.as_any(), "", PLAN, errors::Kind::Scenario)?;
         let text = toml::to_string(&value)
@@ -176,7 +196,8 @@ fn columns<'py>(py: Python<'py>, result: &SweepResult, states: usize) -> PyResul
 /// `scenario` (a scenario file's path relative to the sweep file, or here also a
 /// `vdyn.Scenario` or a dict of scenario keys), `runs` (grid: values per variation; Monte Carlo:
 /// runs; default 5), `sample` (`"grid"`, `"uniform"` or `"normal"`), `seed` (default 1), and
-/// `vary`, a list of `{"name": "init.v", "lo": "60 km/h", "hi": "120 km/h"}` (`init.<state>`,
+/// `vary`, a list of `{"name": "init.v", "lo": "60 km/h", "hi": "120 km/h"}` or of
+/// `"init.v=60km/h..120km/h"` as for `vdyn sweep --vary` (`init.<state>`,
 /// `input.<input>`, `vehicle.<key>`; bounds with units or SI numbers). In text and dicts a
 /// relative scenario path is relative to the working directory. `threads`: worker threads
 /// (None: all cores).

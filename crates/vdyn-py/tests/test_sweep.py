@@ -91,6 +91,11 @@ hi = "120 km/h"
     assert np.allclose(result["final.x"], 2.0 * np.array([10, 15, 20, 25, 30]), rtol=0, atol=1e-9)
     assert np.allclose(result["distance_m"], result["final.x"], rtol=1e-12)
     assert list(result["status"]) == ["ok"] * 5
+    # A vary entry as `vdyn sweep --vary` writes it gives the same plan.
+    as_flag = vdyn.sweep({"scenario": KS, "runs": 5, "vary": ["init.v=10m/s..30m/s"]})
+    assert as_flag.to_csv() == result.to_csv()
+    with pytest.raises(ValueError, match="NAME=LO..HI"):
+        vdyn.sweep({"scenario": KS, "vary": ["init.v=10m/s"]})
 
 
 def test_monte_carlo_does_not_depend_on_the_thread_count():

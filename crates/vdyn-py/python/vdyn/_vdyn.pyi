@@ -251,7 +251,8 @@ def sweep(
     """Runs a sweep as ``vdyn sweep`` does: ``plan`` is a sweep file (see examples/sweeps/), its
     TOML text, or a dict of its keys (``scenario``: a path, or here a ``Scenario`` or a dict of
     scenario keys; ``runs``; ``sample``: ``"grid"``, ``"uniform"`` or ``"normal"``; ``seed``;
-    ``vary``: a list of ``{"name": "init.v", "lo": "60 km/h", "hi": "120 km/h"}``). ``threads``:
+    ``vary``: a list of ``{"name": "init.v", "lo": "60 km/h", "hi": "120 km/h"}`` or of
+    ``"init.v=60km/h..120km/h"`` as for ``vdyn sweep --vary``). ``threads``:
     worker threads (None: all cores). Returns the summary as numpy arrays by column
     (``SweepResult``; ``units`` gives the SI units; ``to_csv()`` is the CLI's CSV byte for byte).
     Failed runs keep their rows (``error: ...`` status, NaN values) and are counted in ``failed``
