@@ -85,6 +85,9 @@ enum Command {
     /// Plot a recorded run: time histories and the x–y path, as SVG or PNG.
     #[command(long_about = commands::plot::LONG_ABOUT)]
     Plot(commands::plot::PlotArgs),
+    /// Serve the interactive explorer (the analyses as panels of sliders) on a loopback port.
+    #[command(long_about = commands::explore::LONG_ABOUT)]
+    Explore(commands::explore::ExploreArgs),
     /// A tire alone: forces and moments, slip sweeps, curves as SVG/PNG; `check` against a vehicle.
     #[command(long_about = commands::tire::LONG_ABOUT)]
     Tire(Box<commands::tire::TireArgs>),
@@ -114,6 +117,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Understeer(a) => commands::understeer::run(&a, &a.gravity.edge()),
         Command::Derivative(a) => commands::derivative::run(&a, &a.gravity.edge()),
         Command::Tire(a) => commands::tire::run(&a),
+        Command::Explore(a) => commands::explore::run(&a),
     }
 }
 

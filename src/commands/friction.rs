@@ -1,6 +1,7 @@
 //! `vdyn friction`: a block pulled on a rough floor or incline (Coulomb friction).
 
-use super::statics_common::{Explain, emit, q};
+use super::sink::Sink;
+use super::statics_common::{Explain, q};
 use crate::args::{Angle, Force, GravityArg, Mass, Ratio, within_quarter_turn};
 use crate::output::{Table, fmt_num};
 use anyhow::{Result, bail};
@@ -137,6 +138,11 @@ pub fn explain_block(e: &mut Explain, b: &FrictionBlock, r: &FrictionResult) {
 
 /// Runs `vdyn friction`.
 pub fn run(a: &FrictionArgs) -> Result<()> {
+    evaluate(a, &mut Sink::Terminal)
+}
+
+/// Computes `vdyn friction`, its table or JSON and its diagram going to `sink`.
+pub fn evaluate(a: &FrictionArgs, sink: &mut Sink) -> Result<()> {
     let g = a.gravity.units().gravity;
     let weight = match (&a.weight, &a.mass) {
         (Some(w), _) => w.si(),
@@ -161,7 +167,7 @@ pub fn run(a: &FrictionArgs) -> Result<()> {
         incline: a.incline.si(),
     };
     let r = pull_block(&b)?;
-    a.diagram.write(|| vdyn_viz::diagram::friction_diagram(&b, &r))?;
+    sink.diagram(&a.diagram, || vdyn_viz::diagram::friction_diagram(&b, &r))?;
     let explain = a.explain.then(|| {
         let mut e = Explain::default();
         explain_block(&mut e, &b, &r);
@@ -209,5 +215,5 @@ pub fn run(a: &FrictionArgs) -> Result<()> {
         _ => {}
     }
     t.warnings(&warnings);
-    emit(a.json, &r, explain.as_ref(), t.render(), &warnings)
+    sink.emit(a.json, &r, explain.as_ref(), t.render(), &warnings)
 }

@@ -1,9 +1,10 @@
 //! `vdyn kinematics`: velocity at every wheel centre, each wheel's no-side-slip constraint, and
 //! trailers on a hitch (Karnopp & Margolis P1.11 and the lecture's trailer practice problem).
 
+use super::sink::Sink;
 use crate::args::{Angle, AngularVelocity, List, Q, Vector, VehicleArgs, dim};
 use crate::commands::transform::ConventionArg;
-use crate::output::{Table, fmt_num, print, print_json};
+use crate::output::{Table, fmt_num};
 use anyhow::{Result, anyhow, bail};
 use clap::{Args, ValueEnum};
 use vdyn::UnitContext;
@@ -180,6 +181,11 @@ fn chain_list<D: dim::GravityFree>(
 
 /// Runs `vdyn kinematics`.
 pub fn run(a: &KinematicsArgs) -> Result<()> {
+    evaluate(a, &mut Sink::Terminal)
+}
+
+/// Computes `vdyn kinematics`, its table or JSON and its diagram going to `sink`.
+pub fn evaluate(a: &KinematicsArgs, sink: &mut Sink) -> Result<()> {
     let convention: Convention = a.convention.into();
     // No gravity enters the kinematics (a vehicle file's `g` is the default 9.81 m/s²).
     let basics = a.vehicle.resolve(&UnitContext::default())?;
@@ -289,11 +295,11 @@ pub fn run(a: &KinematicsArgs) -> Result<()> {
     };
     let report = report(&case);
     crate::finite::ensure_finite(&report)?;
-    a.diagram.write(|| vdyn_viz::diagram::kinematics_diagram(&case, &report))?;
+    sink.diagram(&a.diagram, || vdyn_viz::diagram::kinematics_diagram(&case, &report))?;
     if a.json {
-        return print_json(&report);
+        return sink.json(&report);
     }
-    print(&render(&report, a.constraints))
+    sink.text(&render(&report, a.constraints))
 }
 
 fn render(r: &KinematicsReport, constraints: bool) -> String {

@@ -1,6 +1,7 @@
 //! `vdyn limits`: traction-, braking- and tipping-limited accelerations.
 
-use super::statics_common::{Explain, emit, explain_planar, q};
+use super::sink::Sink;
+use super::statics_common::{Explain, explain_planar, q};
 use crate::args::{Angle, Force, GravityArg, Length, Q, Ratio, VehicleArgs, dim, within_quarter_turn};
 use crate::output::{Table, fmt_num};
 use anyhow::{Result, bail};
@@ -98,6 +99,11 @@ pub fn friction_coefficient(q: &Ratio) -> Result<(), String> {
 
 /// Runs `vdyn limits`.
 pub fn run(a: &LimitsArgs) -> Result<()> {
+    evaluate(a, &mut Sink::Terminal)
+}
+
+/// Computes `vdyn limits`, its table or JSON and its diagram going to `sink`.
+pub fn evaluate(a: &LimitsArgs, sink: &mut Sink) -> Result<()> {
     let units = a.gravity.units();
     let v = a.vehicle.resolve(&units)?;
     let mass = v.require_mass()?;
@@ -146,7 +152,7 @@ pub fn run(a: &LimitsArgs) -> Result<()> {
     };
     let case = LimitCase { grade, loads: extra, ..LimitCase::level(mass, g, b, c, h, mu) };
     let r = limits(&case)?;
-    a.diagram.write(|| vdyn_viz::diagram::limits_diagram(&case, &r))?;
+    sink.diagram(&a.diagram, || vdyn_viz::diagram::limits_diagram(&case, &r))?;
     let d = &r.at_limits;
     let plain = r.external_loads.is_none();
     let cases: Vec<(&str, &str, Option<&Limit>, ContactLaw, ContactLaw)> = {
@@ -309,5 +315,5 @@ pub fn run(a: &LimitsArgs) -> Result<()> {
         );
     }
     t.warnings(&warnings);
-    emit(a.json, &r, explain.as_ref(), t.render(), &warnings)
+    sink.emit(a.json, &r, explain.as_ref(), t.render(), &warnings)
 }

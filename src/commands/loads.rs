@@ -1,7 +1,8 @@
 //! `vdyn loads`: dynamic axle loads (lecture "Computing Dynamic Axle Loads", Gillespie eq. 2-3,
 //! 2-4), or static loads on each of three or more wheels.
 
-use super::statics_common::{Explain, emit, explain_planar, q};
+use super::sink::Sink;
+use super::statics_common::{Explain, explain_planar, q};
 use crate::args::{
     Acceleration, Angle, Force, GravityArg, Length, Vector, VehicleArgs, dim, read_vehicle,
     within_quarter_turn,
@@ -127,7 +128,7 @@ fn reject_hitch_options(a: &LoadsArgs) -> Result<()> {
     Ok(())
 }
 
-fn run_wheels(a: &LoadsArgs, units: &UnitContext) -> Result<()> {
+fn run_wheels(a: &LoadsArgs, units: &UnitContext, sink: &mut Sink) -> Result<()> {
     a.diagram.refuse("with --wheel (the diagram is the two-axle free-body diagram)")?;
     reject_hitch_options(a)?;
     if a.wheels.len() < 3 {
@@ -302,14 +303,19 @@ fn run_wheels(a: &LoadsArgs, units: &UnitContext) -> Result<()> {
         Vec::new()
     };
     t.warnings(&warnings);
-    emit(a.json, &r, explain.as_ref(), t.render(), &warnings)
+    sink.emit(a.json, &r, explain.as_ref(), t.render(), &warnings)
 }
 
 /// Runs `vdyn loads`.
 pub fn run(a: &LoadsArgs) -> Result<()> {
+    evaluate(a, &mut Sink::Terminal)
+}
+
+/// Computes `vdyn loads`, its table or JSON and its diagram going to `sink`.
+pub fn evaluate(a: &LoadsArgs, sink: &mut Sink) -> Result<()> {
     let units = a.gravity.units();
     if !a.wheels.is_empty() {
-        return run_wheels(a, &units);
+        return run_wheels(a, &units, sink);
     }
     if a.ay.sign() != 0.0 {
         bail!(
@@ -357,7 +363,7 @@ pub fn run(a: &LoadsArgs) -> Result<()> {
         hitch_behind_rear: len("--hitch-behind-rear", &a.hitch_behind_rear, hitch_z != 0.0)?,
     };
     let r = axle_loads(&case)?;
-    a.diagram.write(|| vdyn_viz::diagram::loads_diagram(&case, &r))?;
+    sink.diagram(&a.diagram, || vdyn_viz::diagram::loads_diagram(&case, &r))?;
     let explain = a.explain.then(|| {
         let mut e = Explain::default();
         let p = case.problem();
@@ -466,7 +472,7 @@ pub fn run(a: &LoadsArgs) -> Result<()> {
     t.num("tractive force needed", r.tractive_force_n, "N").num("weight W", r.weight_n, "N");
     let warnings = lift_off_warnings(&r);
     t.warnings(&warnings);
-    emit(a.json, &r, explain.as_ref(), t.render(), &warnings)
+    sink.emit(a.json, &r, explain.as_ref(), t.render(), &warnings)
 }
 
 /// One warning per axle that lifts off: which axle, that the vehicle pitches over, and the

@@ -1,7 +1,7 @@
 //! Shared pieces of the quasi-static subcommands: the worked-solution text (`--explain`) and
 //! JSON with an optional explanation.
 
-use crate::output::{fmt_num, print, print_json, with_warnings};
+use crate::output::fmt_num;
 use anyhow::Result;
 use serde::Serialize;
 use vdyn::statics::{ContactLaw, PlanarProblem, PlanarSolution};
@@ -63,20 +63,7 @@ pub fn emit<T: Serialize>(
     table: String,
     warnings: &[String],
 ) -> Result<()> {
-    crate::finite::ensure_finite(value)?;
-    if json {
-        let mut v = with_warnings(value, warnings)?;
-        if let (Some(e), Some(obj)) = (explain, v.as_object_mut()) {
-            obj.insert("explanation".into(), serde_json::json!(e.lines()));
-        }
-        return print_json(&v);
-    }
-    let mut text = String::new();
-    if let Some(e) = explain {
-        text.push_str(&e.render());
-    }
-    text.push_str(&table);
-    print(&text)
+    super::sink::Sink::Terminal.emit(json, value, explain, table, warnings)
 }
 
 fn law_text(name: &str, law: &ContactLaw) -> String {

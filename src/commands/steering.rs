@@ -1,9 +1,10 @@
 //! `vdyn steering`: Ackermann steering geometry of a steady low-speed turn, four-wheel steering,
 //! and trailer off-tracking.
 
+use super::sink::Sink;
 use crate::args::{Length, Ratio};
 use crate::commands::transform::ConventionArg;
-use crate::output::{Table, print, print_json};
+use crate::output::Table;
 use anyhow::{Result, anyhow, bail};
 use clap::Args;
 use serde::Serialize;
@@ -118,6 +119,11 @@ fn nz(x: f64) -> f64 {
 
 /// Runs `vdyn steering`.
 pub fn run(a: &SteeringArgs) -> Result<()> {
+    evaluate(a, &mut Sink::Terminal)
+}
+
+/// Computes `vdyn steering`, its table or JSON and its diagram going to `sink`.
+pub fn evaluate(a: &SteeringArgs, sink: &mut Sink) -> Result<()> {
     let convention: Convention = a.convention.into();
     let wheelbase = a.wheelbase.si();
     let track = a.track.si();
@@ -209,9 +215,11 @@ pub fn run(a: &SteeringArgs) -> Result<()> {
         warnings,
     };
     crate::finite::ensure_finite(&out)?;
-    a.diagram.write(|| vdyn_viz::diagram::steering_diagram(convention, &turn, drawn_trailer.as_ref()))?;
+    sink.diagram(&a.diagram, || {
+        vdyn_viz::diagram::steering_diagram(convention, &turn, drawn_trailer.as_ref())
+    })?;
     if a.json {
-        return print_json(&out);
+        return sink.json(&out);
     }
     let axes = if convention == Convention::Sae {
         "SAE axes at the rear axle centre: y right, steer positive to the right"
@@ -256,5 +264,5 @@ pub fn run(a: &SteeringArgs) -> Result<()> {
     for w in &out.warnings {
         t.note(format!("warning: {w}"));
     }
-    print(&t.render())
+    sink.text(&t.render())
 }

@@ -1,7 +1,8 @@
 //! `vdyn wheel`: a wheel or rolling body, rolling without slip or sliding.
 
 use super::limits::friction_coefficient;
-use super::statics_common::{Explain, emit, q};
+use super::sink::Sink;
+use super::statics_common::{Explain, q};
 use crate::args::{
     Angle, Force, GravityArg, Inertia, Length, Mass, Ratio, Time, Torque, within_quarter_turn,
 };
@@ -309,9 +310,14 @@ pub fn explain_wheel(e: &mut Explain, b: &RollingBody, s: &WheelSolution) {
 
 /// Runs `vdyn wheel`.
 pub fn run(a: &WheelArgs) -> Result<()> {
+    evaluate(a, &mut Sink::Terminal)
+}
+
+/// Computes `vdyn wheel`, its table or JSON and its diagram going to `sink`.
+pub fn evaluate(a: &WheelArgs, sink: &mut Sink) -> Result<()> {
     let b = body(a, &a.gravity.units())?;
     let s = roll(&b)?;
-    a.diagram.write(|| vdyn_viz::diagram::wheel_diagram(&b, &s))?;
+    sink.diagram(&a.diagram, || vdyn_viz::diagram::wheel_diagram(&b, &s))?;
     let explain = a.explain.then(|| {
         let mut e = Explain::default();
         explain_wheel(&mut e, &b, &s);
@@ -365,5 +371,5 @@ pub fn run(a: &WheelArgs) -> Result<()> {
         ));
     }
     t.warnings(&warnings);
-    emit(a.json, &s, explain.as_ref(), t.render(), &warnings)
+    sink.emit(a.json, &s, explain.as_ref(), t.render(), &warnings)
 }

@@ -53,7 +53,7 @@ pub(crate) fn browser() -> PathBuf {
 }
 
 /// Loads `url` in headless chromium and returns the DOM after load, with a 60 s guard.
-fn dump_dom(browser: &Path, url: &str, scratch_dir: &Path) -> String {
+pub(crate) fn dump_dom(browser: &Path, url: &str, scratch_dir: &Path) -> String {
     let profile =
         scratch_dir.join(format!("profile-{}", url.len() ^ url.bytes().map(usize::from).sum::<usize>()));
     let _ = std::fs::remove_dir_all(&profile);

@@ -10,6 +10,7 @@ mod viz_support;
 mod browser;
 mod diagram;
 mod edge;
+mod explore;
 mod foundation;
 mod kinematics;
 mod models;

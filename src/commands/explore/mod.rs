@@ -1,0 +1,257 @@
+//! `vdyn explore`: a local web page with the lecture's analyses as panels of sliders, each
+//! answered by the same computation as its command (`--json` and `--diagram`), served on the
+//! loopback interface only.
+
+mod http;
+
+use super::sink::{Collected, Sink};
+use anyhow::{Context, Result, bail};
+use clap::{Args, FromArgMatches};
+use std::io::Write;
+use std::net::{IpAddr, Ipv4Addr, TcpListener, TcpStream};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Duration;
+
+/// The long `--help` text (set on the subcommand in `main`, where clap reads it).
+pub const LONG_ABOUT: &str = "Serve the interactive explorer on this machine: a page with one panel per \
+analysis (loads on two axles, limits, wheel, friction, kinematics, steering), each with its inputs \
+as sliders and number fields, its diagram and its numbers, recomputed as the inputs move.
+
+The server listens on the loopback interface only (127.0.0.1 or ::1; another address is refused) \
+and opens no browser: it prints `vdyn explore: serving http://127.0.0.1:PORT/ (Ctrl-C stops)` on \
+standard error and the address alone on standard output, then serves until Ctrl-C. With --port 0 \
+(the default) the system chooses a free port.
+
+Routes (GET only):
+  /                       the page, self-contained (no external scripts or fonts)
+  /api/<analysis>?k=v&…   loads, limits, wheel, friction, kinematics or steering: the keys are the \
+command's options without the leading -- (mass=10kg, force-height=0.6m), the values as on the \
+command line; the answer is {\"result\": <the command's --json>, \"svg\": \"<its --diagram SVG>\"}, \
+or status 400 with {\"error\": \"…\"} naming the key, the value and what was expected.
+
+Not yet served: a simulation panel replaying runs in the animation player (use `vdyn simulate` and \
+`vdyn animate`).";
+
+/// Arguments of `vdyn explore`.
+#[derive(Debug, Args)]
+pub struct ExploreArgs {
+    /// Port to listen on (0: one the system chooses, printed once bound).
+    #[arg(long, default_value_t = 0)]
+    port: u16,
+    /// Address to listen on: a loopback address (127.0.0.1, ::1 or localhost).
+    #[arg(long, default_value = "127.0.0.1")]
+    host: String,
+}
+
+/// The most connections answered at once; more are refused with 503 until one ends.
+const MAX_CONNECTIONS: usize = 16;
+
+/// How long a connection may take to send its request or read the answer.
+const IO_LIMIT: Duration = Duration::from_secs(10);
+
+/// The page, with the preset names put in where it says `/*PRESETS*/[]`.
+const PAGE: &str = include_str!("page.html");
+
+/// The analyses the explorer serves, by route name.
+const ANALYSES: &[&str] = &["loads", "limits", "wheel", "friction", "kinematics", "steering"];
+
+/// Options of the commands that the explorer does not take as keys: the output is its own, and it
+/// writes no files.
+const NOT_KEYS: &[&str] = &["json", "diagram", "help", "explain"];
+
+/// The loopback address `host` names, or an error saying only loopback is served.
+fn loopback(host: &str) -> Result<IpAddr> {
+    let ip = match host {
+        "localhost" => IpAddr::V4(Ipv4Addr::LOCALHOST),
+        _ => host.trim_start_matches('[').trim_end_matches(']').parse::<IpAddr>().with_context(|| {
+            format!("--host: `{host}` is not an IP address; expected 127.0.0.1, ::1 or localhost")
+        })?,
+    };
+    if !ip.is_loopback() {
+        bail!(
+            "--host: `{host}` is not a loopback address; vdyn explore serves this machine only \
+             (127.0.0.1, ::1 or localhost)"
+        );
+    }
+    Ok(ip)
+}
+
+/// Runs `vdyn explore`: binds, prints the address, and serves until the process is stopped.
+pub fn run(a: &ExploreArgs) -> Result<()> {
+    let ip = loopback(&a.host)?;
+    let listener = TcpListener::bind((ip, a.port))
+        .with_context(|| format!("--port: cannot listen on {ip} port {}", a.port))?;
+    let addr = listener.local_addr().context("reading the bound address")?;
+    let url = format!("http://{addr}/");
+    eprintln!("vdyn explore: serving {url} (Ctrl-C stops)");
+    crate::output::print(&format!("{url}\n"))?;
+    let page = Arc::new(page());
+    let active = Arc::new(AtomicUsize::new(0));
+    for stream in listener.incoming() {
+        let Ok(mut stream) = stream else { continue };
+        if active.fetch_add(1, Ordering::SeqCst) >= MAX_CONNECTIONS {
+            active.fetch_sub(1, Ordering::SeqCst);
+            let _ = stream.write_all(&error(503, "too many connections at once; try again"));
+            continue;
+        }
+        let (page, done) = (Arc::clone(&page), Arc::clone(&active));
+        let spawned = std::thread::Builder::new().name("explore".into()).spawn(move || {
+            serve(stream, &page);
+            done.fetch_sub(1, Ordering::SeqCst);
+        });
+        if spawned.is_err() {
+            active.fetch_sub(1, Ordering::SeqCst);
+        }
+    }
+    Ok(())
+}
+
+/// The page with the preset vehicles' names filled in.
+fn page() -> String {
+    let names: Vec<&str> = vdyn::vehicle::PRESETS.iter().map(|p| p.name).collect();
+    let list = serde_json::to_string(&names).unwrap_or_else(|_| "[]".into());
+    PAGE.replace("/*PRESETS*/[]", &list)
+}
+
+/// Answers one connection: reads one request, writes one response, closes.
+fn serve(mut stream: TcpStream, page: &str) {
+    let _ = stream.set_read_timeout(Some(IO_LIMIT));
+    let _ = stream.set_write_timeout(Some(IO_LIMIT));
+    let answer = match http::read_head(&mut stream) {
+        Ok(head) => match http::parse_head(&head) {
+            Ok(request) => answer(&request, page),
+            Err(why) => error(400, &why),
+        },
+        Err(http::ReadError::TooLarge) => {
+            error(431, &format!("request head longer than {} bytes", http::MAX_HEAD))
+        }
+        Err(http::ReadError::Incomplete) => return,
+    };
+    let _ = stream.write_all(&answer).and_then(|()| stream.flush());
+    let _ = stream.shutdown(std::net::Shutdown::Both);
+}
+
+/// A JSON error response `{"error": why}`.
+fn error(status: u16, why: &str) -> Vec<u8> {
+    let body = serde_json::json!({ "error": why.replace('\n', " ") }).to_string();
+    http::response(status, "application/json", body.as_bytes())
+}
+
+/// The response to a parsed request.
+fn answer(request: &http::Request, page: &str) -> Vec<u8> {
+    if request.method != "GET" {
+        return error(405, &format!("method {} is not served; only GET", request.method));
+    }
+    if request.path == "/" {
+        return http::response(200, "text/html; charset=utf-8", page.as_bytes());
+    }
+    match request.path.strip_prefix("/api/") {
+        Some(name) if ANALYSES.contains(&name) => match analysis(name, &request.query) {
+            Ok(body) => http::response(200, "application/json", body.as_bytes()),
+            Err(why) => error(400, &why),
+        },
+        _ => error(
+            404,
+            &format!("no such page `{}`; the analyses are /api/{}", request.path, ANALYSES.join(", /api/")),
+        ),
+    }
+}
+
+/// The JSON answer of one analysis, `{"result": …, "svg": "…"}`, or the one-line error.
+pub fn analysis(name: &str, query: &[(String, String)]) -> Result<String, String> {
+    let mut words = vec!["--json".to_string()];
+    for (key, value) in query {
+        let flag_like = !key.is_empty()
+            && !key.starts_with('-')
+            && key.bytes().all(|b| b.is_ascii_lowercase() || b.is_ascii_digit() || b == b'-');
+        if !flag_like || NOT_KEYS.contains(&key.as_str()) {
+            return Err(format!(
+                "{name}: `{}` is not an input of {name}; expected one of its options without --",
+                key.escape_debug()
+            ));
+        }
+        words.push(format!("--{key}={value}"));
+    }
+    use super::{friction, kinematics, limits, loads, steering, wheel};
+    let collected = match name {
+        "loads" => compute("loads", &words, loads::evaluate)?,
+        "limits" => compute("limits", &words, limits::evaluate)?,
+        "wheel" => compute("wheel", &words, wheel::evaluate)?,
+        "friction" => compute("friction", &words, friction::evaluate)?,
+        "kinematics" => compute("kinematics", &words, kinematics::evaluate)?,
+        "steering" => compute("steering", &words, steering::evaluate)?,
+        _ => return Err(format!("no analysis `{name}`")),
+    };
+    let (Some(result), Some(figure)) = (collected.json, collected.figure) else {
+        return Err(format!("{name}: no diagram is drawn for these inputs"));
+    };
+    let svg = serde_json::to_string(&figure.to_svg()).map_err(|e| e.to_string())?;
+    Ok(format!("{{\"result\": {}, \"svg\": {svg}}}\n", result.trim_end()))
+}
+
+/// Parses `words` as the options of command `name` and evaluates it into memory.
+fn compute<A: Args + FromArgMatches>(
+    name: &'static str,
+    words: &[String],
+    evaluate: fn(&A, &mut Sink) -> Result<()>,
+) -> Result<Collected, String> {
+    let command = crate::args::accept_negative_values(A::augment_args(clap::Command::new(name)))
+        .no_binary_name(true)
+        .disable_help_flag(true);
+    let parsed = command.try_get_matches_from(words).and_then(|m| A::from_arg_matches(&m)).map_err(|e| {
+        let line = crate::one_line_usage_error(&e.to_string());
+        line.strip_prefix("error: ").unwrap_or(&line).to_string()
+    })?;
+    let mut sink = Sink::Collect(Collected::default());
+    evaluate(&parsed, &mut sink).map_err(|e| format!("{e:#}").replace('\n', " "))?;
+    match sink {
+        Sink::Collect(c) => Ok(c),
+        Sink::Terminal => Err(format!("{name}: nothing was computed")),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::net::Ipv6Addr;
+
+    #[test]
+    fn explore_serves_loopback_only() {
+        assert_eq!(loopback("127.0.0.1").unwrap(), IpAddr::V4(Ipv4Addr::LOCALHOST));
+        assert_eq!(loopback("localhost").unwrap(), IpAddr::V4(Ipv4Addr::LOCALHOST));
+        assert_eq!(loopback("[::1]").unwrap(), IpAddr::V6(Ipv6Addr::LOCALHOST));
+        for bad in ["0.0.0.0", "192.168.1.2", "::", "example.org"] {
+            let err = format!("{:#}", loopback(bad).unwrap_err());
+            assert!(err.contains("--host") && err.contains(bad), "{err}");
+        }
+    }
+
+    #[test]
+    fn explore_names_the_key_of_a_bad_value() {
+        let q = |k: &str, v: &str| vec![(k.to_string(), v.to_string())];
+        let err = analysis("wheel", &[q("radius", "0.3m"), q("mass", "heavy")].concat()).unwrap_err();
+        assert!(err.contains("--mass") && err.contains("heavy"), "{err}");
+        let err = analysis("wheel", &q("diagram", "x.svg")).unwrap_err();
+        assert!(err.contains("`diagram` is not an input of wheel"), "{err}");
+        let err = analysis("friction", &q("colour", "red")).unwrap_err();
+        assert!(err.contains("colour"), "{err}");
+    }
+
+    #[test]
+    fn explore_routes() {
+        let get = |path: &str| {
+            let r = http::parse_head(format!("GET {path} HTTP/1.1\r\n\r\n").as_bytes()).unwrap();
+            String::from_utf8(answer(&r, "PAGE")).unwrap()
+        };
+        assert!(get("/").starts_with("HTTP/1.1 200 OK\r\n") && get("/").ends_with("PAGE"));
+        assert!(get("/nope").starts_with("HTTP/1.1 404 "));
+        assert!(get("/api/simulate").starts_with("HTTP/1.1 404 "));
+        assert!(get("/api/wheel?mass=-1kg&radius=0.3m").starts_with("HTTP/1.1 400 "));
+        let ok = get("/api/wheel?mass=10kg&radius=0.3m");
+        assert!(ok.starts_with("HTTP/1.1 200 OK\r\n"), "{ok}");
+        let post = http::parse_head(b"POST / HTTP/1.1\r\n\r\n").unwrap();
+        assert!(String::from_utf8(answer(&post, "")).unwrap().starts_with("HTTP/1.1 405 "));
+        assert!(page().contains("\"bmw-320i\""));
+    }
+}

@@ -1,0 +1,211 @@
+//! `vdyn explore`: the server started on a port the system chooses, asked over a raw TCP
+//! connection; its answers must be the commands' own `--json` and `--diagram` output.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use crate::util::{scratch, text, vdyn};
+use serde_json::Value;
+use std::io::{BufRead, BufReader, Read, Write};
+use std::net::TcpStream;
+use std::process::{Child, Stdio};
+use std::time::Duration;
+
+/// A running `vdyn explore`, killed when dropped.
+struct Server {
+    child: Child,
+    addr: String,
+}
+
+impl Server {
+    /// Starts the server and reads the address it printed once bound.
+    fn start() -> Server {
+        let mut child = vdyn()
+            .args(["explore", "--port", "0"])
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("vdyn explore starts");
+        let mut line = String::new();
+        BufReader::new(child.stdout.take().unwrap()).read_line(&mut line).unwrap();
+        let addr = line
+            .trim()
+            .strip_prefix("http://")
+            .and_then(|rest| rest.strip_suffix('/'))
+            .unwrap_or_else(|| panic!("no address on stdout: {line:?}"))
+            .to_string();
+        Server { child, addr }
+    }
+
+    /// Sends `request` as written and returns the status code, the head and the body.
+    fn raw(&self, request: &[u8]) -> (u16, String, String) {
+        let mut stream = TcpStream::connect(&self.addr).expect("the printed address accepts");
+        // A guard against a hang, not a wait: the server answers and closes at once.
+        stream.set_read_timeout(Some(Duration::from_secs(60))).unwrap();
+        stream.write_all(request).unwrap();
+        let mut bytes = Vec::new();
+        stream.read_to_end(&mut bytes).unwrap();
+        let reply = String::from_utf8(bytes).unwrap();
+        let (head, body) = reply.split_once("\r\n\r\n").unwrap_or_else(|| panic!("no head: {reply:?}"));
+        let status = head.split(' ').nth(1).unwrap().parse().unwrap();
+        assert!(head.contains("\r\nConnection: close"), "{head}");
+        (status, head.to_string(), body.to_string())
+    }
+
+    /// `GET path` with HTTP/1.1.
+    fn get(&self, path: &str) -> (u16, String) {
+        let (status, _, body) =
+            self.raw(format!("GET {path} HTTP/1.1\r\nHost: {}\r\n\r\n", self.addr).as_bytes());
+        (status, body)
+    }
+}
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// Checks an answer against the command run with the same inputs: its `--json`, its `--diagram`.
+fn same_as_command(server: &Server, path: &str, args: &[&str], name: &str) {
+    let (status, body) = server.get(path);
+    assert_eq!(status, 200, "{path}: {body}");
+    let answer: Value = serde_json::from_str(&body).unwrap();
+    let dir = scratch(name);
+    let svg = dir.join("d.svg");
+    let mut with_json: Vec<&str> = args.to_vec();
+    with_json.push("--json");
+    let expected: Value = serde_json::from_str(&text(&with_json)).unwrap();
+    assert_eq!(answer["result"], expected, "{path}");
+    let mut with_diagram: Vec<String> = args.iter().map(|s| (*s).to_string()).collect();
+    with_diagram.extend(["--diagram".to_string(), svg.display().to_string()]);
+    text(&with_diagram);
+    let drawn = std::fs::read_to_string(&svg).unwrap();
+    assert_eq!(answer["svg"].as_str().unwrap(), drawn, "{path}: the SVG differs from --diagram's");
+}
+
+#[test]
+fn explore_answers_as_the_commands_do() {
+    let server = Server::start();
+    let (status, page) = server.get("/");
+    assert_eq!(status, 200);
+    for panel in ["loads", "limits", "wheel", "friction", "kinematics", "steering"] {
+        assert!(page.contains(&format!("name: \"{panel}\"")), "no {panel} panel");
+    }
+    assert!(page.contains("\"bmw-320i\"") && !page.contains("/*PRESETS*/"), "presets not filled in");
+    assert!(!page.contains("<script src") && !page.contains("@import"), "the page loads nothing");
+    same_as_command(
+        &server,
+        "/api/loads?vehicle=bmw-320i&ax=0.3g&drag=800N&drag-height=0.6m&grade=-5deg",
+        &[
+            "loads",
+            "--vehicle",
+            "bmw-320i",
+            "--ax",
+            "0.3g",
+            "--drag",
+            "800N",
+            "--drag-height",
+            "0.6m",
+            "--grade=-5deg",
+        ],
+        "explore-loads",
+    );
+    same_as_command(
+        &server,
+        "/api/wheel?mass=10%20kg&radius=0.3m&force=30N&force-height=0.6m&incline=5+deg",
+        &[
+            "wheel",
+            "--mass",
+            "10 kg",
+            "--radius",
+            "0.3m",
+            "--force",
+            "30N",
+            "--force-height",
+            "0.6m",
+            "--incline",
+            "5 deg",
+        ],
+        "explore-wheel",
+    );
+    same_as_command(
+        &server,
+        "/api/kinematics?vehicle=bmw-320i&velocity=5%2C0.6&yaw-rate=0.4&steer=0.3",
+        &[
+            "kinematics",
+            "--vehicle",
+            "bmw-320i",
+            "--velocity",
+            "5,0.6",
+            "--yaw-rate",
+            "0.4",
+            "--steer",
+            "0.3",
+        ],
+        "explore-kinematics",
+    );
+}
+
+#[test]
+fn explore_refuses_bad_input_with_a_reason() {
+    let server = Server::start();
+    let error = |path: &str, status: u16| {
+        let (got, body) = server.get(path);
+        assert_eq!(got, status, "{path}: {body}");
+        let v: Value = serde_json::from_str(&body).unwrap_or_else(|_| panic!("{path}: not JSON: {body}"));
+        v["error"].as_str().unwrap().to_string()
+    };
+    let e = error("/api/wheel?mass=heavy&radius=0.3m", 400);
+    assert!(e.contains("--mass") && e.contains("heavy") && e.contains("mass"), "{e}");
+    let e = error("/api/loads?vehicle=bmw-320i&ax=3parsecs", 400);
+    assert!(e.contains("--ax") && e.contains("3parsecs"), "{e}");
+    let e = error("/api/wheel?radius=0.3m&mass=10kg&diagram=x.svg", 400);
+    assert!(e.contains("diagram"), "{e}");
+    let e = error("/api/friction?weight=%zz", 400);
+    assert!(e.contains("%zz"), "{e}");
+    error("/api/simulate", 404);
+    error("/nothing/here", 404);
+    let (status, head, _) = server.raw(b"POST / HTTP/1.1\r\nContent-Length: 0\r\n\r\n");
+    assert_eq!(status, 405);
+    assert!(head.contains("Allow: GET"), "{head}");
+    for bad in [
+        &b"nonsense\r\n\r\n"[..],
+        b"GET / HTTP/9\r\n\r\n",
+        b"GET noslash HTTP/1.1\r\n\r\n",
+        b"\xff\xfe\r\n\r\n",
+    ] {
+        assert_eq!(server.raw(bad).0, 400, "{}", String::from_utf8_lossy(bad));
+    }
+    let long = format!("GET /?{} HTTP/1.1\r\n\r\n", "a".repeat(20_000));
+    assert_eq!(server.raw(long.as_bytes()).0, 431);
+    // Still serving after all of that.
+    assert_eq!(server.get("/api/friction?weight=100N&pull=40N&mu-s=0.4").0, 200);
+}
+
+#[test]
+fn explore_refuses_a_non_loopback_host() {
+    crate::util::fails_with(&["explore", "--host", "0.0.0.0"], &["--host", "0.0.0.0", "loopback"]);
+    crate::util::fails_with(&["explore", "--host", "example.org"], &["--host", "example.org"]);
+}
+
+#[test]
+#[cfg_attr(
+    not(vdyn_chromium),
+    ignore = "chromium not found (apt-get install chromium, or set VDYN_CHROMIUM)"
+)]
+fn explore_page_in_a_browser_draws_its_panels() {
+    let browser = crate::browser::browser();
+    let server = Server::start();
+    let dir = scratch("explore-browser");
+    let dom = crate::browser::dump_dom(&browser, &format!("http://{}/", server.addr), &dir);
+    for panel in ["loads", "limits", "wheel", "friction", "kinematics", "steering"] {
+        assert!(dom.contains(&format!("id=\"panel-{panel}\"")), "no {panel} panel in the DOM");
+    }
+    // Each panel fetched its answer and shows its diagram.
+    let figures = dom.matches("<div class=\"figure\"><svg").count();
+    assert_eq!(figures, 6, "diagrams drawn: {figures}\n{}", &dom[..dom.len().min(3000)]);
+    assert!(dom.contains("front_axle_n") && dom.contains("rolls_without_slip"), "numbers missing");
+    assert!(!dom.contains("<div class=\"error\">no answer"), "a fetch failed");
+    assert_eq!(dom.matches("<div class=\"error\"></div>").count(), 6, "an analysis answered with an error");
+}
