@@ -15,6 +15,8 @@ pub struct Request {
     pub path: String,
     /// The query's `key=value` pairs, percent-decoded with `+` as a space.
     pub query: Vec<(String, String)>,
+    /// The `Host` header's value, if there is one.
+    pub host: Option<String>,
 }
 
 /// Why no request could be read.
@@ -77,9 +79,14 @@ pub fn parse_head(head: &[u8]) -> Result<Request, String> {
     if !target.starts_with('/') || target.bytes().any(|b| b <= b' ' || b == 0x7f) {
         return Err(format!("malformed target `{}`; expected a path starting with /", target.escape_debug()));
     }
+    let mut host = None;
     for header in lines.take_while(|l| !l.is_empty()) {
         match header.split_once(':') {
-            Some((name, _)) if !name.is_empty() && name.bytes().all(|b| b.is_ascii_graphic()) => {}
+            Some((name, value)) if !name.is_empty() && name.bytes().all(|b| b.is_ascii_graphic()) => {
+                if name.eq_ignore_ascii_case("host") {
+                    host = Some(value.trim().to_string());
+                }
+            }
             _ => return Err(format!("malformed header line `{}`", header.escape_debug())),
         }
     }
@@ -88,6 +95,7 @@ pub fn parse_head(head: &[u8]) -> Result<Request, String> {
         method: (*method).to_string(),
         path: percent_decode(path, false)?,
         query: parse_query(query)?,
+        host,
     })
 }
 

@@ -140,6 +140,17 @@ fn error(status: u16, why: &str) -> Vec<u8> {
 
 /// The response to a parsed request.
 fn answer(request: &http::Request, page: &str) -> Vec<u8> {
+    if let Some(host) = &request.host
+        && !addressed_here(host)
+    {
+        return error(
+            400,
+            &format!(
+                "Host `{}` is not a loopback address; vdyn explore answers requests to 127.0.0.1, ::1 or localhost only",
+                host.escape_debug()
+            ),
+        );
+    }
     if request.method != "GET" {
         return error(405, &format!("method {} is not served; only GET", request.method));
     }
@@ -156,6 +167,19 @@ fn answer(request: &http::Request, page: &str) -> Vec<u8> {
             &format!("no such page `{}`; the analyses are /api/{}", request.path, ANALYSES.join(", /api/")),
         ),
     }
+}
+
+/// True when a `Host` header (`127.0.0.1:8080`, `[::1]:8080`, `localhost`) names a loopback
+/// address: a page elsewhere that makes its own name resolve here is not answered.
+fn addressed_here(host: &str) -> bool {
+    let name = match host.strip_prefix('[') {
+        Some(rest) => rest.split_once(']').map_or(rest, |(inside, _)| inside),
+        None => match host.rsplit_once(':') {
+            Some((name, port)) if port.bytes().all(|b| b.is_ascii_digit()) => name,
+            _ => host,
+        },
+    };
+    loopback(name).is_ok()
 }
 
 /// The JSON answer of one analysis, `{"result": …, "svg": "…"}`, or the one-line error.
@@ -225,6 +249,19 @@ mod tests {
             let err = format!("{:#}", loopback(bad).unwrap_err());
             assert!(err.contains("--host") && err.contains(bad), "{err}");
         }
+    }
+
+    #[test]
+    fn explore_answers_requests_addressed_to_loopback_only() {
+        for ok in ["127.0.0.1:8080", "127.0.0.1", "localhost:1", "[::1]:8080", "[::1]"] {
+            assert!(addressed_here(ok), "{ok}");
+        }
+        for bad in ["evil.example:8080", "evil.example", "10.0.0.1:80", "[::]:80", ""] {
+            assert!(!addressed_here(bad), "{bad}");
+        }
+        let r = http::parse_head(b"GET / HTTP/1.1\r\nHost: evil.example:8080\r\n\r\n").unwrap();
+        let reply = String::from_utf8(answer(&r, "PAGE")).unwrap();
+        assert!(reply.starts_with("HTTP/1.1 400 ") && reply.contains("evil.example"), "{reply}");
     }
 
     #[test]
