@@ -209,3 +209,18 @@ fn explore_page_in_a_browser_draws_its_panels() {
     assert!(!dom.contains("<div class=\"error\">no answer"), "a fetch failed");
     assert_eq!(dom.matches("<div class=\"error\"></div>").count(), 6, "an analysis answered with an error");
 }
+
+#[test]
+fn explore_turns_away_connections_beyond_its_limit() {
+    let server = Server::start();
+    // Sixteen connections that send nothing hold every slot (each until it closes).
+    let idle: Vec<TcpStream> = (0..16).map(|_| TcpStream::connect(&server.addr).unwrap()).collect();
+    // The next is answered 503 at once, before it sends anything.
+    let mut turned_away = TcpStream::connect(&server.addr).unwrap();
+    turned_away.set_read_timeout(Some(Duration::from_secs(60))).unwrap();
+    let mut reply = String::new();
+    turned_away.read_to_string(&mut reply).unwrap();
+    assert!(reply.starts_with("HTTP/1.1 503 "), "{reply}");
+    assert!(reply.contains("too many connections"), "{reply}");
+    drop(idle);
+}

@@ -93,18 +93,31 @@ pub fn run(a: &ExploreArgs) -> Result<()> {
         if active.fetch_add(1, Ordering::SeqCst) >= MAX_CONNECTIONS {
             active.fetch_sub(1, Ordering::SeqCst);
             let _ = stream.write_all(&error(503, "too many connections at once; try again"));
+            // Take in what the request has sent so far (without waiting), so that closing does
+            // not reset the connection before the answer is read.
+            if stream.set_nonblocking(true).is_ok() {
+                let _ = std::io::Read::read(&mut stream, &mut [0_u8; 4096]);
+            }
+            let _ = stream.shutdown(std::net::Shutdown::Write);
             continue;
         }
-        let (page, done) = (Arc::clone(&page), Arc::clone(&active));
-        let spawned = std::thread::Builder::new().name("explore".into()).spawn(move || {
+        let (page, slot) = (Arc::clone(&page), Slot(Arc::clone(&active)));
+        // The slot is given back when the thread ends, however it ends, or when it cannot start.
+        let _ = std::thread::Builder::new().name("explore".into()).spawn(move || {
+            let _slot = slot;
             serve(stream, &page);
-            done.fetch_sub(1, Ordering::SeqCst);
         });
-        if spawned.is_err() {
-            active.fetch_sub(1, Ordering::SeqCst);
-        }
     }
     Ok(())
+}
+
+/// One of the [`MAX_CONNECTIONS`] taken; given back when dropped.
+struct Slot(Arc<AtomicUsize>);
+
+impl Drop for Slot {
+    fn drop(&mut self) {
+        self.0.fetch_sub(1, Ordering::SeqCst);
+    }
 }
 
 /// The page with the preset vehicles' names filled in.
