@@ -208,6 +208,15 @@ pub fn analysis(name: &str, query: &[(String, String)]) -> Result<String, String
                 key.escape_debug()
             ));
         }
+        // A page on this machine may send any text: the explorer reads no file it is named.
+        if key == "vehicle" && !vdyn::vehicle::PRESETS.iter().any(|p| p.name == value.as_str()) {
+            return Err(format!(
+                "vehicle: `{}` is not a preset; the explorer takes preset names only ({}); vehicle \
+                 files go to the command itself",
+                value.escape_debug(),
+                vdyn::vehicle::PRESETS.iter().map(|p| p.name).collect::<Vec<_>>().join(", ")
+            ));
+        }
         words.push(format!("--{key}={value}"));
     }
     use super::{friction, kinematics, limits, loads, steering, wheel};
@@ -286,6 +295,12 @@ mod tests {
         assert!(err.contains("`diagram` is not an input of wheel"), "{err}");
         let err = analysis("friction", &q("colour", "red")).unwrap_err();
         assert!(err.contains("colour"), "{err}");
+        let err = analysis("limits", &[q("vehicle", "/etc/passwd"), q("mu", "0.9")].concat()).unwrap_err();
+        assert!(
+            err.starts_with("vehicle: `/etc/passwd` is not a preset") && err.contains("bmw-320i"),
+            "{err}"
+        );
+        assert!(analysis("limits", &[q("vehicle", "bmw-320i"), q("mu", "0.9")].concat()).is_ok());
     }
 
     #[test]
