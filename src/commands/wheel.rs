@@ -362,7 +362,7 @@ pub fn evaluate(a: &WheelArgs, sink: &mut Sink) -> Result<()> {
             "N·m",
         );
     }
-    let mut warnings = s.warnings.clone();
+    let mut warnings: Vec<String> = s.warnings.iter().map(ToString::to_string).collect();
     if !s.rolls_without_slip {
         warnings.push(format!(
             "SLIP: rolling needs μ = {}, more than μs allows; the kinetic (sliding) answer is shown: {}",

@@ -51,7 +51,7 @@ pub use axle_loads::{AxleLoadCase, AxleLoads, axle_loads};
 pub use friction::{BlockState, FrictionBlock, FrictionResult, SlideDirection, pull_block};
 pub use limits::{Limit, LimitCase, LimitLoads, LimitedBy, Limits, limits};
 pub use planar::{Contact, ContactLaw, Grade, PlanarProblem, PlanarSolution, PointLoad};
-pub use wheel::{RollingBody, Shape, WheelSolution, roll};
+pub use wheel::{RollingBody, Shape, WheelSolution, WheelWarning, roll};
 pub use wheel_loads::{LoadLaw, WheelLoadCase, WheelLoads, wheel_loads};
 
 /// Why a quasi-static problem could not be solved.

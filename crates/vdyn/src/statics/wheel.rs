@@ -144,9 +144,39 @@ pub struct WheelSolution {
     pub rolling_resistance_force_n: Option<f64>,
     /// Rolling-resistance torque T = N a [N·m].
     pub rolling_resistance_torque_nm: Option<f64>,
-    /// What is doubtful about this answer, in words (e.g. a rolling-resistance length that is not
-    /// small against the radius, where P ≈ N a / r loses accuracy).
-    pub warnings: Vec<String>,
+    /// What is doubtful about this answer (written as their messages in JSON).
+    pub warnings: Vec<WheelWarning>,
+}
+
+/// Something doubtful about a [`WheelSolution`], though the numbers are still given.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum WheelWarning {
+    /// The rolling-resistance length a is more than 0.1 of the radius R: P ≈ N a / r assumes
+    /// a ≪ r and is only approximate.
+    RollingResistanceNotSmall {
+        /// The rolling-resistance length a [m].
+        length_m: f64,
+        /// The radius R [m].
+        radius_m: f64,
+    },
+}
+
+impl std::fmt::Display for WheelWarning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            WheelWarning::RollingResistanceNotSmall { length_m, radius_m } => write!(
+                f,
+                "rolling-resistance length a = {length_m} m is more than 0.1 R (R = {radius_m} m): P ≈ N a / r assumes a ≪ r and is only approximate here"
+            ),
+        }
+    }
+}
+
+impl Serialize for WheelWarning {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
 }
 
 /// Above this ratio a / R the rolling-resistance result is flagged: P ≈ N a / r drops cos θ of the
@@ -241,10 +271,7 @@ pub fn roll(b: &RollingBody) -> Result<WheelSolution, StaticsError> {
             });
         }
         if len > ROLLING_RESISTANCE_SMALL_RATIO * b.radius {
-            warnings.push(format!(
-                "rolling-resistance length a = {len} m is more than 0.1 R (R = {} m): P ≈ N a / r assumes a ≪ r and is only approximate here",
-                b.radius
-            ));
+            warnings.push(WheelWarning::RollingResistanceNotSmall { length_m: len, radius_m: b.radius });
         }
     }
     if !(b.time.is_finite() && b.time > 0.0) {
@@ -439,7 +466,8 @@ mod tests {
         b.rolling_resistance_length = Some(0.05);
         let s = roll(&b).unwrap();
         assert_eq!(s.warnings.len(), 1, "{:?}", s.warnings);
-        assert!(s.warnings[0].contains("a ≪ r"));
+        assert_eq!(s.warnings[0], WheelWarning::RollingResistanceNotSmall { length_m: 0.05, radius_m: 0.3 });
+        assert!(s.warnings[0].to_string().contains("a ≪ r"));
         b.rolling_resistance_length = Some(0.03);
         assert!(roll(&b).unwrap().warnings.is_empty());
         b.rolling_resistance_length = Some(0.0);
