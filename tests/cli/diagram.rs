@@ -16,6 +16,8 @@ use std::path::Path;
 struct Part {
     class: String,
     symbol: String,
+    /// The panel of a figure of several (`data-panel`), empty for the figure's own parts.
+    panel: String,
     line: Option<[f64; 4]>,
     centre: Option<[f64; 2]>,
     texts: Vec<String>,
@@ -56,6 +58,7 @@ fn parts(svg: &str) -> Vec<Part> {
             Part {
                 class: g.attribute("class").unwrap().to_string(),
                 symbol: g.attribute("data-symbol").unwrap_or("").to_string(),
+                panel: g.attribute("data-panel").unwrap_or("").to_string(),
                 line,
                 centre,
                 texts,
@@ -64,15 +67,24 @@ fn parts(svg: &str) -> Vec<Part> {
         .collect()
 }
 
+/// The parts of panel `key` with the figure's own (its scale bars and notes).
+fn panel(ps: &[Part], key: &str) -> Vec<Part> {
+    let out: Vec<Part> = ps.iter().filter(|p| p.panel == key || p.panel.is_empty()).cloned().collect();
+    assert!(out.iter().any(|p| p.panel == key), "no panel `{key}` in the diagram");
+    out
+}
+
 fn part<'a>(ps: &'a [Part], class: &str, symbol: &str) -> &'a Part {
     ps.iter()
         .find(|p| p.class == class && p.symbol == symbol)
         .unwrap_or_else(|| panic!("no {class} `{symbol}` in the diagram: {ps:?}"))
 }
 
-/// The number in a label: after `= ` if there is one, else at its start; `kN` is 1000 N.
+/// The number in a label: after the first `= ` a number follows (`F = μ·W = 5 kN`: 5 kN), else at
+/// its start; `kN` is 1000 N.
 fn value(label: &str) -> f64 {
-    let rest = label.split_once("= ").map_or(label, |(_, r)| r);
+    let number = |r: &str| r.starts_with(|c: char| c.is_ascii_digit() || c == '-');
+    let rest = label.match_indices("= ").map(|(i, _)| &label[i + 2..]).find(|r| number(r)).unwrap_or(label);
     let end = rest.find(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-')).unwrap_or(rest.len());
     let x: f64 = rest[..end].parse().unwrap_or_else(|_| panic!("no number in `{label}`"));
     if rest[end..].trim_start().starts_with("kN") { 1000.0 * x } else { x }
@@ -105,8 +117,12 @@ fn close(a: f64, b: f64, tol: f64, what: &str) {
 fn force_is(ps: &[Part], symbol: &str, expected: f64) {
     let f = part(ps, "force", symbol);
     let per_n = scale(ps, "force");
-    // Coordinates are written to 0.01 px: well inside 0.5 % for arrows of tens of px.
-    close(f.length() / per_n, expected.abs(), 5e-3, &format!("{symbol} arrow"));
+    // Coordinates are written to 0.01 px: well inside 0.5 % for arrows of tens of px, and within
+    // 0.02 px for the shortest.
+    let drawn = f.length() / per_n;
+    if (drawn - expected.abs()).abs() > 0.02 / per_n {
+        close(drawn, expected.abs(), 5e-3, &format!("{symbol} arrow"));
+    }
     close(value(f.label()), expected.abs(), 5e-4, &format!("{symbol} label `{}`", f.label()));
 }
 
@@ -395,6 +411,7 @@ fn diagrams_as_png_decode_and_have_ink() {
             vec!["friction", "--weight", "100N", "--pull", "50N", "--mu-s", "0.4", "--mu-k", "0.3"],
         ),
         ("kin.png", vec!["kinematics", "--vehicle", "bmw-320i", "--velocity", "20,0.5", "--yaw-rate", "0.2"]),
+        ("limits.png", limits_args("0.8", &["--grade=-5deg"])),
         (
             "steer.PNG",
             vec![
@@ -509,6 +526,40 @@ fn every_diagram() -> Vec<(&'static str, Vec<&'static str>)> {
                 "--trailer-length",
                 "8m",
             ],
+        ),
+        (
+            "loads.svg",
+            vec![
+                "loads",
+                "--mass",
+                "1500kg",
+                "--wheelbase",
+                "2.7m",
+                "--cg-to-front",
+                "1.2m",
+                "--cg-height",
+                "0.55m",
+                "--grade",
+                "8%",
+                "--ax",
+                "0.3g",
+            ],
+        ),
+        (
+            "limits.svg",
+            limits_args(
+                "0.9",
+                &[
+                    "--grade",
+                    "6%",
+                    "--drag",
+                    "800N",
+                    "--drag-height",
+                    "0.6m",
+                    "--rolling-resistance",
+                    "0.015",
+                ],
+            ),
         ),
     ]
 }
@@ -654,40 +705,177 @@ fn vdyn_num(x: f64) -> String {
     if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s }
 }
 
+/// The arguments of a `limits` run of the 1500 kg car (L = 2.7 m, b = 1.2 m, h = 0.55 m) on μ,
+/// followed by `extra`.
+fn limits_args<'a>(mu: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
+    let mut a = vec![
+        "limits",
+        "--mass",
+        "1500kg",
+        "--wheelbase",
+        "2.7m",
+        "--cg-to-front",
+        "1.2m",
+        "--cg-height",
+        "0.55m",
+        "--mu",
+        mu,
+    ];
+    a.extend_from_slice(extra);
+    a
+}
+
 #[test]
-fn limits_diagram_is_the_all_wheel_braking_limit() {
-    // Level, no external loads: decel μ g; W_f = (W c + M μ g h)/L; each axle brakes with μ W.
+fn limits_diagram_draws_every_limit_to_one_scale_as_the_closed_forms() {
+    // Level, no external loads (Gillespie §2): each panel's axle loads, the friction μ W on the
+    // driven or braked axles only, and the inertia force M a at the limit.
     let (m, g, l, b, h, mu) = (1500.0, 9.81, 2.7, 1.2, 0.55, 0.9);
     let c = l - b;
     let w = m * g;
-    let wf = (w * c + m * mu * g * h) / l;
-    let wr = w - wf;
-    let svg = draw(
-        "limits.svg",
-        &[
-            "limits",
-            "--mass",
-            "1500kg",
-            "--wheelbase",
-            "2.7m",
-            "--cg-to-front",
-            "1.2m",
-            "--cg-height",
-            "0.55m",
-            "--mu",
-            "0.9",
-        ],
-    );
+    let svg = draw("limits.svg", &limits_args("0.9", &[]));
     let ps = parts(&svg);
-    force_is(&ps, "W", w);
-    force_is(&ps, "W_f", wf);
-    force_is(&ps, "W_r", wr);
-    force_is(&ps, "F_xf", mu * wf);
-    force_is(&ps, "F_xr", mu * wr);
-    force_is(&ps, "Ma", m * mu * g);
-    close(part(&ps, "force", "F_xf").direction_deg().abs(), 180.0, 1e-3, "braking force rearward");
-    close(part(&ps, "force", "Ma").direction_deg(), 0.0, 1e-3, "inertia forward when braking");
-    assert!(svg.contains("braking on all wheels, 0.9 g"), "title");
+    // (panel, a/g + forward, W_f, W_r, ground force at the front, at the rear [+ forward])
+    let rwd = mu * b / (l - mu * h);
+    let fwd = mu * c / (l + mu * h);
+    let fb = mu * c / (l - mu * h);
+    let rb = mu * b / (l + mu * h);
+    let wf = |a_g: f64| w * (c - a_g * h) / l;
+    let cases = [
+        ("max_accel_rwd", rwd, wf(rwd), w * b / (l - mu * h), 0.0, mu * w * b / (l - mu * h)),
+        ("max_accel_fwd", fwd, w * c / (l + mu * h), w - wf(fwd), mu * w * c / (l + mu * h), 0.0),
+        ("max_accel_awd", mu, wf(mu), w - wf(mu), mu * wf(mu), mu * (w - wf(mu))),
+        ("max_decel_front_brakes", -fb, w * c / (l - mu * h), w - wf(-fb), -mu * w * c / (l - mu * h), 0.0),
+        ("max_decel_rear_brakes", -rb, wf(-rb), w * b / (l + mu * h), 0.0, -mu * w * b / (l + mu * h)),
+        ("max_decel_all_brakes", -mu, wf(-mu), w - wf(-mu), -mu * wf(-mu), -mu * (w - wf(-mu))),
+    ];
+    // One force scale for every panel: the bar's.
+    assert_eq!(ps.iter().filter(|p| p.class == "scale" && p.symbol == "force").count(), 1);
+    for (key, a_g, front, rear, f_front, f_rear) in cases {
+        let p = panel(&ps, key);
+        force_is(&p, "W", w);
+        force_is(&p, "W_f", front);
+        force_is(&p, "W_r", rear);
+        force_is(&p, "Ma", m * a_g.abs() * g);
+        // The inertia force against the acceleration.
+        let ma = part(&p, "force", "Ma").direction_deg();
+        close(ma.abs(), if a_g > 0.0 { 180.0 } else { 0.0 }, 1e-3, &format!("{key}: inertia direction"));
+        for (sym, f) in [("F_xf", f_front), ("F_xr", f_rear)] {
+            if f == 0.0 {
+                assert!(
+                    !p.iter().any(|q| q.class == "force" && q.symbol == sym),
+                    "{key}: a free axle has no {sym}"
+                );
+                continue;
+            }
+            force_is(&p, sym, f);
+            let dir = part(&p, "force", sym).direction_deg().abs();
+            close(dir, if f > 0.0 { 0.0 } else { 180.0 }, 1e-3, &format!("{key}: {sym} direction"));
+            assert!(part(&p, "force", sym).label().contains("= μ·W_"), "{key}: {sym} says μ·W");
+        }
+        // `rear-wheel drive: max acceleration 0.4898 g, limited by traction`
+        let caption = part(&p, "caption", key).label().to_string();
+        let shown = caption.split(" g,").next().and_then(|s| s.rsplit(' ').next()).unwrap();
+        close(value(shown), a_g.abs(), 5e-4, key);
+        assert!(caption.contains("limited by traction"), "{caption}");
+    }
+    // The tipping points: one axle carries W and the whole M a; the other is drawn lifted.
+    for (key, a_g, loaded, lifted) in
+        [("tip_accel", c / h, "W_r", "front"), ("tip_decel", b / h, "W_f", "rear")]
+    {
+        let p = panel(&ps, key);
+        force_is(&p, loaded, w);
+        force_is(&p, "Ma", m * g * a_g);
+        let other = if loaded == "W_f" { "W_r" } else { "W_f" };
+        assert!(!p.iter().any(|q| q.class == "force" && q.symbol == other), "{key}: no {other}");
+        assert!(part(&p, "marker", &format!("lift-off-{lifted}")).label().contains("lifts off"));
+    }
+    // The geometry panel carries the dimensions to the length scale.
+    let geo = panel(&ps, "geometry");
+    let per_m = scale(&geo, "length");
+    for (sym, len) in [("b", b), ("c", c), ("L", l), ("h", h)] {
+        let d = part(&geo, "dimension", sym);
+        close(d.length() / per_m, len, 2e-3, &format!("dimension {sym}"));
+        close(value(d.label()), len, 1e-9, &format!("label of {sym}"));
+    }
+    assert!(!ps.iter().any(|p| p.class == "dimension" && p.panel != "geometry"), "dimensions once");
+}
+
+#[test]
+fn limits_diagram_with_grade_drag_hitch_and_rolling_resistance_is_the_librarys() {
+    let extra = [
+        "--grade",
+        "6%",
+        "--drag",
+        "800N",
+        "--drag-height",
+        "0.6m",
+        "--hitch-x",
+        "2000N",
+        "--hitch-z",
+        "500N",
+        "--hitch-height",
+        "0.5m",
+        "--hitch-behind-rear",
+        "1m",
+        "--rolling-resistance",
+        "0.015",
+    ];
+    let (m, g, h) = (1500.0, 9.81, 0.55);
+    let w = m * g;
+    let th = 0.06f64.atan();
+    let (da, rx, rz) = (800.0, 2000.0, 500.0);
+    let mut json_args = limits_args("0.9", &extra);
+    json_args.push("--json");
+    let j = crate::util::json(&json_args);
+    let svg = draw("limits-extra.svg", &limits_args("0.9", &extra));
+    let ps = parts(&svg);
+    // (panel, driven/braked front, rear)
+    for (key, front_worked, rear_worked) in [
+        ("max_accel_rwd", false, true),
+        ("max_accel_fwd", true, false),
+        ("max_accel_awd", true, true),
+        ("max_decel_front_brakes", true, false),
+        ("max_decel_rear_brakes", false, true),
+        ("max_decel_all_brakes", true, true),
+    ] {
+        let lim = &j["at_limits"][key];
+        let f = |k: &str| lim[k].as_f64().unwrap();
+        let p = panel(&ps, key);
+        force_is(&p, "W_f", f("front_axle_n"));
+        force_is(&p, "W_r", f("rear_axle_n"));
+        force_is(&p, "Ma", m * f("accel_mps2"));
+        force_is(&p, "D_A", da);
+        force_is(&p, "R_hx", rx);
+        force_is(&p, "R_hz", rz);
+        // ΣFz on the grade: W cos θ + R_hz on the two axles.
+        close(f("front_axle_n") + f("rear_axle_n"), w * th.cos() + rz, 1e-9, &format!("{key}: ΣFz"));
+        let mut along = 0.0;
+        for (axle, worked, load) in [("f", front_worked, "front_axle_n"), ("r", rear_worked, "rear_axle_n")] {
+            let ground = f(if axle == "f" { "front_ground_n" } else { "rear_ground_n" });
+            along += ground;
+            // The driven or braked axle at μ W, the free one at the rolling resistance f_r W.
+            let (sym, coef) =
+                if worked { (format!("F_x{axle}"), 0.9) } else { (format!("R_x{axle}"), 0.015) };
+            force_is(&p, &sym, ground);
+            close(ground.abs(), coef * f(load), 1e-9, &format!("{key}: {sym} = coefficient × load"));
+        }
+        // ΣFx: the ground forces drive M a against the grade, the drag and the trailer's pull.
+        close(along, m * f("accel_mps2") + w * th.sin() + da + rx, 1e-9, &format!("{key}: ΣFx"));
+    }
+    // The weight resolved on the grade: W sin θ down the slope, W cos θ into the road.
+    let geo = panel(&ps, "geometry");
+    let comp = |sym: &str| part(&geo, "component", sym);
+    let per_n = scale(&geo, "force");
+    close(comp("W_sin").length() / per_n, w * th.sin(), 5e-3, "W sin θ");
+    close(comp("W_cos").length() / per_n, w * th.cos(), 5e-3, "W cos θ");
+    close(value(comp("W_cos").label()), w * th.cos(), 5e-4, "W cos θ label");
+    close(comp("W_sin").direction_deg(), 180.0 - th.to_degrees(), 1e-2, "W sin θ down the slope");
+    close(comp("W_cos").direction_deg(), 90.0 - th.to_degrees(), 1e-2, "W cos θ into the road");
+    let per_m = scale(&geo, "length");
+    for (sym, len) in [("h_a", 0.6), ("h_h", 0.5), ("d_h", 1.0), ("h", h)] {
+        close(part(&geo, "dimension", sym).length() / per_m, len, 2e-3, &format!("dimension {sym}"));
+    }
+    close(value(part(&geo, "angle", "theta").label()), th.to_degrees(), 5e-4, "grade angle");
 }
 
 #[test]
@@ -730,10 +918,12 @@ fn limits_diagram_at_a_tipping_limit_lifts_the_rear_axle() {
         ],
     );
     let ps = parts(&svg);
-    force_is(&ps, "W_f", m * g);
-    force_is(&ps, "F_xf", 0.5 * m * g);
-    assert!(!ps.iter().any(|p| p.class == "force" && (p.symbol == "W_r" || p.symbol == "F_xr")), "{ps:?}");
-    assert!(part(&ps, "marker", "lift-off-rear").label().contains("rear lifts off"));
+    let p = panel(&ps, "max_decel_all_brakes");
+    force_is(&p, "W_f", m * g);
+    force_is(&p, "F_xf", 0.5 * m * g);
+    assert!(!p.iter().any(|p| p.class == "force" && (p.symbol == "W_r" || p.symbol == "F_xr")), "{p:?}");
+    assert!(part(&p, "marker", "lift-off-rear").label().contains("rear lifts off"));
+    assert!(part(&p, "caption", "max_decel_all_brakes").label().contains("0.5 g, limited by tipping"));
 }
 
 #[test]

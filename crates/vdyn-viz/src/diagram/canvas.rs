@@ -118,6 +118,9 @@ pub struct Group {
     pub class: &'static str,
     /// The symbol, e.g. `W`, `N`, `r`.
     pub symbol: String,
+    /// The panel of a figure of several panels the part belongs to (empty: the figure's own);
+    /// written as `data-panel`.
+    pub panel: String,
     /// The shapes.
     pub items: Vec<Item>,
 }
@@ -148,6 +151,8 @@ pub struct Scene {
     pub title: String,
     /// Lines of text under the figure (scales, axes, notes).
     pub notes: Vec<String>,
+    /// The panel new parts belong to (see [`Group::panel`]).
+    pub panel: String,
 }
 
 /// Vector helpers for the figures (pixels, y down).
@@ -238,7 +243,12 @@ impl Scene {
 
     /// Starts a part of the figure; returns its index.
     pub fn group(&mut self, class: &'static str, symbol: &str) -> usize {
-        self.groups.push(Group { class, symbol: symbol.to_string(), items: Vec::new() });
+        self.groups.push(Group {
+            class,
+            symbol: symbol.to_string(),
+            panel: self.panel.clone(),
+            items: Vec::new(),
+        });
         self.groups.len() - 1
     }
 
@@ -507,21 +517,41 @@ impl Scene {
         }
     }
 
+    /// The box (x0, y0, x1, y1) [px] of everything drawn so far, with the labels already placed
+    /// (labels still waiting for their place do not count); `None` for an empty scene.
+    pub fn extent(&self) -> Option<[f64; 4]> {
+        let mut e = [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];
+        for it in self.groups.iter().flat_map(|g| g.items.iter()) {
+            let b = bounds(it);
+            e = [e[0].min(b[0]), e[1].min(b[1]), e[2].max(b[2]), e[3].max(b[3])];
+        }
+        e[0].is_finite().then_some(e)
+    }
+
+    /// Places `panel`'s labels (clear of its own linework and labels) and returns its extent with
+    /// them, so that panels can be set side by side without their labels meeting.
+    pub fn settle(&mut self) -> Option<[f64; 4]> {
+        self.place_labels();
+        self.extent()
+    }
+
+    /// Adds the parts of `panel` (its labels placed by [`Scene::settle`]), moved by `offset`,
+    /// into this scene; the panel's title and notes are dropped.
+    pub fn absorb(&mut self, panel: Scene, offset: P) {
+        let mut panel = panel;
+        panel.place_labels();
+        for mut g in panel.groups {
+            for it in &mut g.items {
+                translate(&mut it.shape, offset);
+            }
+            self.groups.push(g);
+        }
+    }
+
     /// Places the labels, lays out title and notes, and returns the finished figure.
     pub fn finish(mut self) -> Figure {
         self.place_labels();
-        let (mut x0, mut y0, mut x1, mut y1) =
-            (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
-        for it in self.groups.iter().flat_map(|g| g.items.iter()) {
-            let b = bounds(it);
-            x0 = x0.min(b[0]);
-            y0 = y0.min(b[1]);
-            x1 = x1.max(b[2]);
-            y1 = y1.max(b[3]);
-        }
-        if !x0.is_finite() {
-            (x0, y0, x1, y1) = (0.0, 0.0, 100.0, 100.0);
-        }
+        let [x0, y0, x1, y1] = self.extent().unwrap_or([0.0, 0.0, 100.0, 100.0]);
         let margin = 24.0;
         let title_h = if self.title.is_empty() { 0.0 } else { 34.0 };
         let note_h = 20.0 * self.notes.len() as f64 + if self.notes.is_empty() { 0.0 } else { 10.0 };
@@ -537,7 +567,7 @@ impl Scene {
         for it in self.groups.iter_mut().flat_map(|g| g.items.iter_mut()) {
             translate(&mut it.shape, shift);
         }
-        let mut extra = Group { class: "note", symbol: String::new(), items: Vec::new() };
+        let mut extra = Group { class: "note", ..Group::default() };
         if !self.title.is_empty() {
             extra.items.push(Item {
                 shape: Shape::Text {
@@ -671,7 +701,12 @@ impl Figure {
             if g.class.is_empty() {
                 s.push_str("<g>\n");
             } else {
-                let _ = writeln!(s, r#"<g class="{}" data-symbol="{}">"#, g.class, esc(&g.symbol));
+                let panel = if g.panel.is_empty() {
+                    String::new()
+                } else {
+                    format!(r#" data-panel="{}""#, esc(&g.panel))
+                };
+                let _ = writeln!(s, r#"<g class="{}" data-symbol="{}"{panel}>"#, g.class, esc(&g.symbol));
             }
             for it in &g.items {
                 let stroke = it.stroke.map_or("none".to_string(), Colour::hex);

@@ -30,7 +30,8 @@ mod tests {
     use vdyn::kinematics::trailer::{HitchState, TrailerGeometry};
     use vdyn::kinematics::wheels::{AxleGeometry, PlanarMotion, SteerAngles};
     use vdyn::statics::{
-        AxleLoadCase, FrictionBlock, Grade, LimitCase, RollingBody, axle_loads, limits, pull_block, roll,
+        AxleLoadCase, FrictionBlock, Grade, LimitCase, LimitLoads, RollingBody, axle_loads, limits,
+        pull_block, roll,
     };
 
     /// Every figure the commands draw, for a few typical cases.
@@ -123,10 +124,23 @@ mod tests {
             };
             out.push((format!("loads {grade}"), loads_diagram(&case, &axle_loads(&case).unwrap())));
         }
-        for (mu, grade) in [(0.9, 0.0), (0.9, -0.09)] {
-            let case = LimitCase::level(1500.0, 9.81, 1.2, 1.5, 0.55, mu).on_grade(Grade::exact(grade));
+        for (mu, grade, extra) in
+            [(0.9, 0.0, false), (0.9, -0.09, false), (0.9, 0.06, true), (0.3, 0.1, true)]
+        {
+            let mut case = LimitCase::level(1500.0, 9.81, 1.2, 1.5, 0.55, mu).on_grade(Grade::exact(grade));
+            if extra {
+                case.loads = LimitLoads {
+                    drag: 800.0,
+                    drag_height: 0.6,
+                    hitch_x: 2000.0,
+                    hitch_z: 500.0,
+                    hitch_height: 0.5,
+                    hitch_behind_rear: 1.0,
+                    rolling_resistance: 0.015,
+                };
+            }
             let r = limits(&case).unwrap();
-            out.push((format!("limits {grade}"), limits_diagram(&case, &r)));
+            out.push((format!("limits {mu} {grade} {extra}"), limits_diagram(&case, &r)));
         }
         out
     }
