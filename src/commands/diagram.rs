@@ -25,14 +25,6 @@ fn diagram_path(text: &str) -> Result<PathBuf, String> {
 }
 
 impl DiagramArg {
-    /// An error naming `--diagram` when it was given where no diagram is drawn (`why` says where).
-    pub fn refuse(&self, why: &str) -> Result<()> {
-        match &self.diagram {
-            Some(path) => anyhow::bail!("--diagram: `{}`: no diagram is drawn {why}", path.display()),
-            None => Ok(()),
-        }
-    }
-
     /// Writes the figure `draw` makes, if `--diagram` was given (`draw` is not called otherwise).
     pub fn write(&self, draw: impl FnOnce() -> Figure) -> Result<()> {
         let Some(path) = &self.diagram else { return Ok(()) };

@@ -29,7 +29,12 @@ acts on every free-rolling (neither driven nor braked) axle as F = −f_r N. The
 equations; the closed forms above hold only without them.
 
 Signs: grade uphill positive (the vehicle faces up the slope); accelerations in g are forward, \
-decelerations in g rearward; b = --cg-to-front (front axle to CG), c = --cg-to-rear.";
+decelerations in g rearward; b = --cg-to-front (front axle to CG), c = --cg-to-rear.
+
+--diagram FILE.svg|FILE.png: a free-body diagram for every limit above, all to one force and one \
+length scale, under a panel with the dimensions and the weight resolved on the grade: the axle \
+loads at the limit, μ·W on the driven or braked axles only, f_r·W on the free ones, the inertia \
+force, drag and hitch loads; an unloaded axle is drawn off the ground.";
 
 /// Arguments of `vdyn limits`.
 #[derive(Debug, Args)]

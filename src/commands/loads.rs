@@ -48,7 +48,12 @@ or more wheels (equal-stiffness law, stated as `law`) a wheel whose load would b
 zero and the loads are solved again on the rest; only when the resultant leaves the support \
 polygon of the wheels are all loads null and the body tips (`tips`), and the longitudinal or \
 lateral acceleration (tip_accel_g, tip_lateral_accel_g) or grade (tip_grade_deg) at which the \
-tipping begins is given.";
+tipping begins is given.
+
+--diagram FILE.svg|FILE.png: for two axles the free-body diagram from the side (W resolved on the \
+grade, W_f, W_r, F_x, (W/g)·a_x, D_A, R_hx, R_hz, the dimensions); with --wheel the contacts seen \
+from above with the support polygon, each load as a circle whose area is to scale, the CG, the \
+resultant, lifted wheels, and the tipping edge when the body tips.";
 
 /// Arguments of `vdyn loads`.
 #[derive(Debug, Args)]
@@ -129,7 +134,6 @@ fn reject_hitch_options(a: &LoadsArgs) -> Result<()> {
 }
 
 fn run_wheels(a: &LoadsArgs, units: &UnitContext, sink: &mut Sink) -> Result<()> {
-    a.diagram.refuse("with --wheel (the diagram is the two-axle free-body diagram)")?;
     reject_hitch_options(a)?;
     if a.wheels.len() < 3 {
         bail!(
@@ -170,6 +174,7 @@ fn run_wheels(a: &LoadsArgs, units: &UnitContext, sink: &mut Sink) -> Result<()>
         drag_height,
     };
     let r = wheel_loads(&case)?;
+    sink.diagram(&a.diagram, || vdyn_viz::diagram::wheel_loads_diagram(&case, &r))?;
     let pos = &case.positions;
     let (total, sum_nx, sum_ny) = case.moments();
     let explain = a.explain.then(|| {

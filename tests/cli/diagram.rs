@@ -20,6 +20,8 @@ struct Part {
     panel: String,
     line: Option<[f64; 4]>,
     centre: Option<[f64; 2]>,
+    /// The first circle's radius.
+    radius: Option<f64>,
     texts: Vec<String>,
 }
 
@@ -48,8 +50,9 @@ fn parts(svg: &str) -> Vec<Part> {
                 .children()
                 .find(|c| c.has_tag_name("line"))
                 .map(|l| [num(&l, "x1"), num(&l, "y1"), num(&l, "x2"), num(&l, "y2")]);
-            let centre =
-                g.children().find(|c| c.has_tag_name("circle")).map(|c| [num(&c, "cx"), num(&c, "cy")]);
+            let circle = g.children().find(|c| c.has_tag_name("circle"));
+            let centre = circle.map(|c| [num(&c, "cx"), num(&c, "cy")]);
+            let radius = circle.map(|c| num(&c, "r"));
             let texts = g
                 .children()
                 .filter(|c| c.has_tag_name("text"))
@@ -61,6 +64,7 @@ fn parts(svg: &str) -> Vec<Part> {
                 panel: g.attribute("data-panel").unwrap_or("").to_string(),
                 line,
                 centre,
+                radius,
                 texts,
             }
         })
@@ -413,6 +417,18 @@ fn diagrams_as_png_decode_and_have_ink() {
         ("kin.png", vec!["kinematics", "--vehicle", "bmw-320i", "--velocity", "20,0.5", "--yaw-rate", "0.2"]),
         ("limits.png", limits_args("0.8", &["--grade=-5deg"])),
         (
+            "wheels.png",
+            vec![
+                "loads",
+                "--weight",
+                "3000N",
+                "--wheel",
+                "1,-0.05",
+                "--wheel=-0.8,0.55",
+                "--wheel=-0.8,-0.65",
+            ],
+        ),
+        (
             "steer.PNG",
             vec![
                 "steering",
@@ -543,6 +559,22 @@ fn every_diagram() -> Vec<(&'static str, Vec<&'static str>)> {
                 "8%",
                 "--ax",
                 "0.3g",
+            ],
+        ),
+        (
+            "wheels.svg",
+            vec![
+                "loads",
+                "--mass",
+                "1000kg",
+                "--cg-height",
+                "0.5m",
+                "--ay",
+                "0.5g",
+                "--wheel",
+                "1,-0.05",
+                "--wheel=-0.8,0.55",
+                "--wheel=-0.8,-0.65",
             ],
         ),
         (
@@ -878,23 +910,154 @@ fn limits_diagram_with_grade_drag_hitch_and_rolling_resistance_is_the_librarys()
     close(value(part(&geo, "angle", "theta").label()), th.to_degrees(), 5e-4, "grade angle");
 }
 
+/// The load a wheel's circle stands for: its area against the key circle's [N].
+fn circle_load(ps: &[Part], wheel: &str) -> f64 {
+    let key = part(ps, "scale", "load");
+    let r = part(ps, "load", wheel).radius.expect("a load circle");
+    value(key.label()) * (r / key.radius.unwrap()).powi(2)
+}
+
 #[test]
-fn loads_with_wheels_refuses_a_diagram() {
-    fails_with(
+fn wheel_loads_plan_view_is_the_rectangle_closed_form() {
+    // A 1000 kg rectangle (b = 1.2 m, c = 1.5 m, t = 1.5 m, h = 0.5 m) at a_x = 0.2 g, a_y = 0.4 g:
+    // each axle carries (W c − M a_x h)/L, (W b + M a_x h)/L, split with M a_y h/(2t) more on
+    // each left wheel (y < 0) and less on each right one; the resultant at −h (a_x, a_y)/g.
+    let (m, g, b, c, t, h, ax, ay) = (1000.0, 9.81, 1.2, 1.5, 1.5, 0.5, 0.2, 0.4);
+    let (w, l) = (m * g, b + c);
+    let front = (w * c - m * ax * g * h) / l;
+    let rear = w - front;
+    let side = m * ay * g * h / (2.0 * t);
+    let svg = draw(
+        "wheels.svg",
         &[
             "loads",
-            "--weight",
-            "3000N",
+            "--mass",
+            "1000kg",
+            "--cg-height",
+            "0.5m",
+            "--ax",
+            "0.2g",
+            "--ay",
+            "0.4g",
             "--wheel",
-            "1,-0.05",
+            "1.2,-0.75",
             "--wheel",
-            "-0.8,0.55",
-            "--wheel=-0.8,-0.65",
-            "--diagram",
-            "x.svg",
+            "1.2,0.75",
+            "--wheel=-1.5,-0.75",
+            "--wheel=-1.5,0.75",
         ],
-        &["--diagram", "x.svg", "--wheel"],
     );
+    let ps = parts(&svg);
+    let per_m = scale(&ps, "length");
+    let cg = part(&ps, "marker", "CG").centre.unwrap();
+    for (wheel, (x, y), load) in [
+        ("1", (b, -t / 2.0), front / 2.0 + side),
+        ("2", (b, t / 2.0), front / 2.0 - side),
+        ("3", (-c, -t / 2.0), rear / 2.0 + side),
+        ("4", (-c, t / 2.0), rear / 2.0 - side),
+    ] {
+        let p = part(&ps, "load", wheel);
+        let at = p.centre.unwrap();
+        // SAE from above: x to the right of the page, y down it.
+        close((at[0] - cg[0]) / per_m, x, 2e-3, &format!("wheel {wheel} x"));
+        close((at[1] - cg[1]) / per_m, y, 2e-3, &format!("wheel {wheel} y"));
+        close(circle_load(&ps, wheel), load, 2e-3, &format!("wheel {wheel} circle area"));
+        close(value(p.label()), load, 5e-4, &format!("wheel {wheel} label `{}`", p.label()));
+        assert!(p.label().starts_with(&format!("N{wheel} = ")), "{}", p.label());
+    }
+    let res = part(&ps, "marker", "resultant");
+    let at = res.centre.unwrap();
+    close((at[0] - cg[0]) / per_m, -h * ax, 2e-3, "resultant x");
+    close((at[1] - cg[1]) / per_m, -h * ay, 2e-3, "resultant y");
+    assert!(res.label().contains("inside the polygon"), "{}", res.label());
+    assert!(!ps.iter().any(|p| p.class == "edge"), "a body that stands has no tipping edge");
+}
+
+#[test]
+fn a_three_wheeler_and_a_lifted_wheel_are_drawn_as_the_solver_says() {
+    // The lecture's three-wheeler at rest: F_F = W l₂/L, F_RR = (e/d + l₁/L) W/2, F_LR = (l₁/L − e/d) W/2.
+    let (w, l1, l2, d, e) = (3000.0, 1.0, 0.8, 0.6, 0.05);
+    let l = l1 + l2;
+    let svg = draw(
+        "three.svg",
+        &["loads", "--weight", "3000N", "--wheel", "1,-0.05", "--wheel=-0.8,0.55", "--wheel=-0.8,-0.65"],
+    );
+    let ps = parts(&svg);
+    for (wheel, load) in
+        [("1", w * l2 / l), ("2", (e / d + l1 / l) * w / 2.0), ("3", (l1 / l - e / d) * w / 2.0)]
+    {
+        close(circle_load(&ps, wheel), load, 2e-3, &format!("wheel {wheel}"));
+    }
+    let poly = ps.iter().find(|p| p.class == "polygon" && p.symbol == "support");
+    assert!(poly.is_some(), "the support polygon is drawn");
+    // A rectangle with the CG at 0.8 of its half-length and half-track from the centre stands on
+    // three wheels: the one diagonally opposite lifts (the solver's answer).
+    let args = [
+        "loads",
+        "--mass",
+        "1000kg",
+        "--wheel",
+        "0.2,0.1",
+        "--wheel",
+        "0.2,-1.9",
+        "--wheel=-3.8,0.1",
+        "--wheel=-3.8,-1.9",
+    ];
+    let mut json_args = args.to_vec();
+    json_args.push("--json");
+    let j = crate::util::json(&json_args);
+    let loads: Vec<f64> =
+        j["wheel_loads_n"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+    assert_eq!(j["lift_off"], serde_json::json!([3]));
+    let svg = draw("lifted-wheel.svg", &args);
+    let ps = parts(&svg);
+    for (i, load) in loads.iter().enumerate().take(3) {
+        close(circle_load(&ps, &(i + 1).to_string()), *load, 2e-3, &format!("wheel {}", i + 1));
+    }
+    let lifted = part(&ps, "load", "4");
+    assert!(lifted.radius.is_none() && lifted.label().contains("lifted off: N4 = 0 N"), "{lifted:?}");
+}
+
+#[test]
+fn wheel_loads_that_tip_draw_the_tipping_edge_and_no_loads() {
+    // a_y = 2 g > (t/2)/h = 1.5 g: the resultant at y = −h a_y/g = −1 m is beyond the left wheels
+    // (y = −0.75 m), about whose edge the body tips; the right wheels lift.
+    let svg = draw(
+        "wheels-tip.svg",
+        &[
+            "loads",
+            "--mass",
+            "1000kg",
+            "--cg-height",
+            "0.5m",
+            "--ay",
+            "2g",
+            "--wheel",
+            "1.2,-0.75",
+            "--wheel",
+            "1.2,0.75",
+            "--wheel=-1.5,-0.75",
+            "--wheel=-1.5,0.75",
+        ],
+    );
+    let ps = parts(&svg);
+    assert!(!ps.iter().any(|p| p.class == "load"), "no loads when the body tips");
+    let per_m = scale(&ps, "length");
+    let cg = part(&ps, "marker", "CG").centre.unwrap();
+    let edge = part(&ps, "edge", "tipping");
+    let e = edge.line.unwrap();
+    for (px, py) in [(e[0], e[1]), (e[2], e[3])] {
+        close((py - cg[1]) / per_m, -0.75, 2e-3, "the tipping edge is the left wheels' line");
+        let x = (px - cg[0]) / per_m;
+        assert!((x - 1.2).abs() < 3e-3 || (x + 1.5).abs() < 3e-3, "edge end at x = {x}");
+    }
+    let res = part(&ps, "marker", "resultant");
+    close((res.centre.unwrap()[1] - cg[1]) / per_m, -1.0, 2e-3, "resultant y");
+    assert!(res.label().contains("outside the polygon"));
+    for wheel in ["2", "4"] {
+        assert!(part(&ps, "contact", wheel).label().contains("lifts off"));
+    }
+    assert!(svg.contains("Tipping begins at a_y = 1.5 g"), "the threshold is noted");
 }
 
 #[test]

@@ -1,6 +1,7 @@
 //! Diagrams to scale for the lecture's figures (ME5670 1–2; Gillespie ch. 1–2; Karnopp &
 //! Margolis): free-body diagrams of the wheel, the pulled block and the two-axle vehicle (`loads`,
-//! `limits`), the wheel-centre velocities
+//! `limits`), the plan view of the loads on three or more wheels (`loads --wheel`), the
+//! wheel-centre velocities
 //! of `vdyn kinematics` with the instant centre, and the steering geometry of `vdyn steering`.
 //!
 //! Each function takes the library's inputs and result structs and returns a [`Figure`], which
@@ -14,11 +15,13 @@ pub mod canvas;
 pub mod plan;
 pub mod statics;
 pub mod vehicle;
+pub mod wheels;
 
 pub use canvas::Figure;
 pub use plan::{SteeringTrailer, kinematics_diagram, steering_diagram};
 pub use statics::{friction_diagram, wheel_diagram};
 pub use vehicle::{limits_diagram, loads_diagram};
+pub use wheels::wheel_loads_diagram;
 
 #[cfg(test)]
 mod tests {
@@ -30,8 +33,8 @@ mod tests {
     use vdyn::kinematics::trailer::{HitchState, TrailerGeometry};
     use vdyn::kinematics::wheels::{AxleGeometry, PlanarMotion, SteerAngles};
     use vdyn::statics::{
-        AxleLoadCase, FrictionBlock, Grade, LimitCase, LimitLoads, RollingBody, axle_loads, limits,
-        pull_block, roll,
+        AxleLoadCase, FrictionBlock, Grade, LimitCase, LimitLoads, RollingBody, WheelLoadCase, axle_loads,
+        limits, pull_block, roll, wheel_loads,
     };
 
     /// Every figure the commands draw, for a few typical cases.
@@ -141,6 +144,30 @@ mod tests {
             }
             let r = limits(&case).unwrap();
             out.push((format!("limits {mu} {grade} {extra}"), limits_diagram(&case, &r)));
+        }
+        let rectangle = vec![(1.2, -0.75), (1.2, 0.75), (-1.5, -0.75), (-1.5, 0.75)];
+        let three = vec![(1.0, -0.05), (-0.8, 0.55), (-0.8, -0.65)];
+        let corner = vec![(0.2, 0.1), (0.2, -1.9), (-3.8, 0.1), (-3.8, -1.9)];
+        let five = vec![(1.2, -0.75), (1.2, 0.75), (-1.5, -0.75), (-1.5, 0.75), (0.3, 0.9)];
+        for (positions, ax, ay, grade, drag) in [
+            (rectangle.clone(), 2.0, 4.0, 0.0, 0.0),
+            (rectangle, 0.0, 20.0, 0.0, 0.0),
+            (three.clone(), 0.0, 0.0, 0.0, 0.0),
+            (three, 3.0, -2.0, 0.1, 400.0),
+            (corner, 0.0, 0.0, 0.0, 0.0),
+            (five, 4.0, 5.0, -0.05, 300.0),
+        ] {
+            let case = WheelLoadCase {
+                cg_height: 0.5,
+                accel: ax,
+                lateral_accel: ay,
+                grade: Grade::exact(grade),
+                drag,
+                drag_height: 0.6,
+                ..WheelLoadCase::at_rest(1000.0, 9.81, positions)
+            };
+            let r = wheel_loads(&case).unwrap();
+            out.push((format!("wheels {ax} {ay} {grade}"), wheel_loads_diagram(&case, &r)));
         }
         out
     }

@@ -52,7 +52,7 @@ pub use friction::{BlockState, FrictionBlock, FrictionResult, SlideDirection, pu
 pub use limits::{Limit, LimitCase, LimitLoads, LimitedBy, Limits, limits};
 pub use planar::{Contact, ContactLaw, Grade, PlanarProblem, PlanarSolution, PointLoad};
 pub use wheel::{RollingBody, Shape, WheelSolution, WheelWarning, roll};
-pub use wheel_loads::{LoadLaw, WheelLoadCase, WheelLoads, wheel_loads};
+pub use wheel_loads::{LoadLaw, WheelLoadCase, WheelLoads, support_polygon, tipping_edge, wheel_loads};
 
 /// Why a quasi-static problem could not be solved.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -270,6 +270,48 @@ fn hull(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
     lower
 }
 
+/// The support polygon of wheel contacts at `positions` (x, y) [m] (SAE: x forward, y right):
+/// their convex hull, its vertices in the sense that turns from +x towards +y; points on an edge
+/// are dropped.
+pub fn support_polygon(positions: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    hull(positions)
+}
+
+/// The edge of the support polygon (two contacts' positions [m]) about which a body whose
+/// resultant lies at `resultant` tips: the edge through which the straight path from the foot of
+/// the CG (0, 0) to the resultant leaves the polygon when the foot is inside it, else the edge
+/// the resultant lies farthest beyond. `None` while the resultant lies in the polygon.
+pub fn tipping_edge(positions: &[(f64, f64)], resultant: (f64, f64)) -> Option<[(f64, f64); 2]> {
+    let size = positions.iter().map(|&(x, y)| x.hypot(y)).fold(0.0, f64::max);
+    if in_support_polygon(positions, resultant, 1e-12 * size) {
+        return None;
+    }
+    let h = hull(positions);
+    let edges = || (0..h.len()).filter_map(|i| Some((*h.get(i)?, *h.get((i + 1) % h.len())?)));
+    let beyond = |(a, b): ((f64, f64), (f64, f64)), p: (f64, f64)| {
+        let n = (b.1 - a.1, a.0 - b.0);
+        (n.0 * (p.0 - a.0) + n.1 * (p.1 - a.1)) / n.0.hypot(n.1).max(f64::MIN_POSITIVE)
+    };
+    let foot_inside = in_support_polygon(positions, (0.0, 0.0), 1e-12 * size);
+    if foot_inside {
+        // The path leaves through the edge of the smallest exit parameter t.
+        let d = resultant;
+        let mut best: Option<(f64, [(f64, f64); 2])> = None;
+        for (a, b) in edges() {
+            let n = (b.1 - a.1, a.0 - b.0);
+            let out = n.0 * d.0 + n.1 * d.1;
+            if out > 0.0 {
+                let t = -(n.0 * -a.0 + n.1 * -a.1) / out;
+                if best.is_none_or(|(bt, _)| t < bt) {
+                    best = Some((t, [a, b]));
+                }
+            }
+        }
+        return best.map(|(_, e)| e);
+    }
+    edges().map(|e| (beyond(e, resultant), [e.0, e.1])).max_by(|x, y| x.0.total_cmp(&y.0)).map(|(_, e)| e)
+}
+
 /// The fraction t ∈ [0, 1] of the way from `from` (inside the convex hull of `points`) to `to`
 /// at which the straight path first leaves the hull: each edge A→B of the counter-clockwise hull,
 /// with outward normal n, keeps n·(P − A) ≤ 0, so the path leaves at the smallest
@@ -771,6 +813,24 @@ mod tests {
         // From the centre towards (3, 0.5): the edge x = 1 is a third of the way.
         assert_eq!(leaves_hull(&pts, (0.0, 0.0), (3.0, 0.5)), Some(1.0 / 3.0));
         assert_eq!(leaves_hull(&pts, (0.0, 0.0), (0.5, 0.5)), None);
+    }
+
+    #[test]
+    fn a_body_tips_about_the_edge_its_resultant_crosses() {
+        // Rectangle b = 1.2, c = 1.5, t = 1.5: sideways to the right (y > 0.75) about the right
+        // wheels, forwards past x = 1.2 about the front ones.
+        let pts = rectangle(1.2, 1.5, 1.5);
+        let sorted = |e: [(f64, f64); 2]| {
+            let mut e = e.to_vec();
+            e.sort_by(|a, b| a.0.total_cmp(&b.0));
+            e
+        };
+        assert_eq!(tipping_edge(&pts, (0.2, 0.3)), None);
+        assert_eq!(sorted(tipping_edge(&pts, (0.1, 0.9)).unwrap()), vec![(-1.5, 0.75), (1.2, 0.75)]);
+        assert_eq!(sorted(tipping_edge(&pts, (1.5, 0.1)).unwrap()), vec![(1.2, -0.75), (1.2, 0.75)]);
+        // Past the corner along the diagonal the path crosses the side edge first.
+        assert_eq!(sorted(tipping_edge(&pts, (1.3, 1.0)).unwrap()), vec![(-1.5, 0.75), (1.2, 0.75)]);
+        assert_eq!(support_polygon(&pts).len(), 4);
     }
 
     #[test]
