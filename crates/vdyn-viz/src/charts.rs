@@ -7,6 +7,7 @@
 
 use crate::VizError;
 use crate::plot::ImageFormat;
+use crate::smooth::{Overlay, PixelMap};
 use crate::typeset::Typeset;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -94,7 +95,11 @@ fn range(values: impl Iterator<Item = f64>, from_zero: bool) -> (f64, f64) {
     (if from_zero && lo == 0.0 { 0.0 } else { lo - pad }, hi + pad)
 }
 
-fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, chart: &Chart) -> Result<(), VizError>
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    chart: &Chart,
+    overlay: &mut Overlay,
+) -> Result<(), VizError>
 where
     DB::ErrorType: 'static,
 {
@@ -107,18 +112,32 @@ where
     // Tick labels with the decimals their step needs (`15`, not `15.0`), never `-0`.
     let (x_ticks, y_ticks) = (crate::plot::Ticks::new(x0, x1, 10), crate::plot::Ticks::new(y0, y1, 10));
     let right_margin = crate::plot::end_margin(&x_ticks.labels(x0, x1), 12, 10);
+    // Room left of the axis for the widest tick label, the ticks and the rotated description.
+    let label_font = TextStyle::from(("sans-serif", 12).into_font());
+    let widest = y_ticks
+        .labels(y0, y1)
+        .iter()
+        .filter_map(|l| area.estimate_text_size(l, &label_font).ok())
+        .map(|(w, _)| w)
+        .max()
+        .unwrap_or(0);
     let mut c = ChartBuilder::on(area)
         .caption(&chart.caption, ("sans-serif", 16))
         .margin(10)
         // Room for half of the last x label, which is centred on the axis's end.
         .margin_right(right_margin)
         .x_label_area_size(40)
-        .y_label_area_size(72)
+        .y_label_area_size((widest + 5 + 8 + 13 + 10).max(72))
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(draw_err)?;
+    let map = PixelMap::of(&c, (x0, x1), (y0, y1));
+    // The rotated y description no longer than the plot is high, so that it never runs past it
+    // into the tick labels of the panel above or below.
+    let y_label = crate::place::fit(area, &chart.y_label, 13.0, map.clip[3] - map.clip[1]);
+    let x_label = crate::place::fit(area, &chart.x_label, 13.0, map.clip[2] - map.clip[0]);
     c.configure_mesh()
-        .x_desc(&chart.x_label)
-        .y_desc(&chart.y_label)
+        .x_desc(&x_label)
+        .y_desc(&y_label)
         .label_style(("sans-serif", 12))
         .axis_desc_style(("sans-serif", 13))
         .light_line_style(RGBColor(238, 238, 238))
@@ -130,14 +149,22 @@ where
         .map_err(draw_err)?;
     let mut colour = 0usize;
     let mut grey = 0usize;
+    let mut drawn: Vec<Vec<[f64; 2]>> = Vec::new();
     for s in &chart.series {
         let inside: Vec<(f64, f64)> =
             s.points.iter().copied().filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
+        drawn.push(inside.iter().map(|&p| map.point(p)).collect());
+        // In a PNG the overlay draws the series anti-aliased; plotters then draws an empty
+        // series, for the legend's entry.
+        let shown = |pts: &Vec<(f64, f64)>| if overlay.active { Vec::new() } else { pts.clone() };
         match s.style {
             Style::Solid => {
                 let col = PALETTE[colour % PALETTE.len()];
                 colour += 1;
-                c.draw_series(LineSeries::new(inside, col.stroke_width(2)))
+                if overlay.active {
+                    overlay.strokes.push(map.stroke(inside.iter().copied(), col, 2.0));
+                }
+                c.draw_series(LineSeries::new(shown(&inside), col.stroke_width(2)))
                     .map_err(draw_err)?
                     .label(s.name.as_str())
                     .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], col.stroke_width(2)));
@@ -146,7 +173,10 @@ where
                 let shade = [RGBColor(60, 60, 60), RGBColor(120, 120, 120), RGBColor(170, 170, 170)];
                 let col = shade[grey % shade.len()];
                 grey += 1;
-                c.draw_series(LineSeries::new(inside, col.stroke_width(1)))
+                if overlay.active {
+                    overlay.strokes.push(map.stroke(inside.iter().copied(), col, 1.0));
+                }
+                c.draw_series(LineSeries::new(shown(&inside), col.stroke_width(1)))
                     .map_err(draw_err)?
                     .label(s.name.as_str())
                     .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], col.stroke_width(1)));
@@ -154,20 +184,31 @@ where
             Style::Points => {
                 let col = PALETTE[colour % PALETTE.len()];
                 colour += 1;
-                c.draw_series(inside.iter().map(|&p| Circle::new(p, 3, col.filled())))
+                if overlay.active {
+                    for &p in &inside {
+                        overlay.strokes.push(map.stroke([p], col, 7.0));
+                    }
+                }
+                c.draw_series(shown(&inside).into_iter().map(|p| Circle::new(p, 3, col.filled())))
                     .map_err(draw_err)?
                     .label(s.name.as_str())
                     .legend(move |(x, y)| Circle::new((x + 9, y), 3, col.filled()));
             }
         }
     }
-    c.configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(200, 200, 200))
-        .label_font(("sans-serif", 12))
-        .draw()
-        .map_err(draw_err)?;
+    // The legend where it covers no series (plotters would put it in a corner regardless).
+    let names: Vec<&str> = chart.series.iter().map(|s| s.name.as_str()).collect();
+    let size = crate::place::legend_size(area, &names, 12.0);
+    // Left off a plot too small to hold it.
+    if let Some((lx, ly)) = crate::place::legend_spot(map.clip, size, &drawn) {
+        c.configure_series_labels()
+            .position(SeriesLabelPosition::Coordinate(lx, ly))
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(200, 200, 200))
+            .label_font(("sans-serif", 12))
+            .draw()
+            .map_err(draw_err)?;
+    }
     Ok(())
 }
 
@@ -175,6 +216,7 @@ fn draw_all<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
     charts: &[Chart],
+    overlay: &mut Overlay,
 ) -> Result<(), VizError>
 where
     DB::ErrorType: 'static,
@@ -183,7 +225,7 @@ where
     let area = root.titled(title, ("sans-serif", 22)).map_err(draw_err)?;
     let cells = area.split_evenly((charts.len().max(1), 1));
     for (chart, cell) in charts.iter().zip(cells.iter()) {
-        draw_panel(cell, chart)?;
+        draw_panel(cell, chart, overlay)?;
     }
     Ok(())
 }
@@ -235,21 +277,23 @@ pub fn render_charts(
             {
                 let backend = Typeset::new(SVGBackend::with_string(&mut text, (width, height)), font, false);
                 let root = backend.into_drawing_area();
-                draw_all(&root, title, charts)?;
+                draw_all(&root, title, charts, &mut Overlay::default())?;
                 root.present().map_err(|e| VizError::Draw(e.to_string()))?;
             }
             Ok(text.into_bytes())
         }
         ImageFormat::Png => {
             let mut pixels = vec![0u8; 3 * width as usize * height as usize];
+            let mut overlay = Overlay::active();
             {
                 // Text placed glyph by glyph with kerning, as the SVG's viewer places it.
                 let backend =
                     Typeset::new(BitMapBackend::with_buffer(&mut pixels, (width, height)), font, true);
                 let root = backend.into_drawing_area();
-                draw_all(&root, title, charts)?;
+                draw_all(&root, title, charts, &mut overlay)?;
                 root.present().map_err(|e| VizError::Draw(e.to_string()))?;
             }
+            overlay.paint(&mut pixels, width, height);
             let mut out = Vec::new();
             let mut enc = png::Encoder::new(&mut out, width, height);
             enc.set_color(png::ColorType::Rgb);
@@ -282,6 +326,38 @@ mod tests {
             ],
             y_range: None,
             x_range: None,
+        }
+    }
+
+    #[test]
+    fn the_legend_covers_no_series_even_on_the_top_line() {
+        // The braking chart's efficiency at η = 1 for every μ (ABS): plotters' upper-right legend
+        // would sit on the line.
+        let flat = Chart {
+            caption: "braking efficiency against μ".into(),
+            x_label: "tire-road friction μ [-]".into(),
+            y_label: "efficiency η_b [-]".into(),
+            series: vec![Series {
+                name: "η_b = d / (d with all axles at μ)".into(),
+                points: (1..=12).map(|i| (0.1 * f64::from(i), 1.0)).collect(),
+                style: Style::Solid,
+            }],
+            y_range: Some((0.0, 1.05)),
+            x_range: None,
+        };
+        for (w, h) in [(1000, 900), (600, 400), (400, 300)] {
+            let svg = String::from_utf8(
+                render_charts("T", &[chart(), flat.clone()], w, h, ImageFormat::Svg).unwrap(),
+            )
+            .unwrap();
+            let legends = crate::place::svg::legends(&svg);
+            // A legend larger than its plot is left off (the small first chart at 400x300).
+            assert!(legends.len() == 2 || (w < 600 && legends.len() == 1), "{w}x{h}: {legends:?}");
+            let lines = crate::place::svg::series(&svg);
+            assert!(!lines.is_empty());
+            for bx in &legends {
+                assert_eq!(crate::place::hits(&lines, *bx), 0, "{w}x{h}: the legend {bx:?} covers a series");
+            }
         }
     }
 

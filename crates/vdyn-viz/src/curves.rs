@@ -7,6 +7,7 @@
 
 use crate::VizError;
 use crate::plot::{ImageFormat, register_font};
+use crate::smooth::{Overlay, PixelMap};
 use crate::typeset::Typeset;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -101,26 +102,33 @@ pub fn render_charts(page: &ChartPage, format: ImageFormat) -> Result<Vec<u8>, V
             {
                 let backend = Typeset::new(SVGBackend::with_string(&mut text, (w, h)), font, false);
                 let root = backend.into_drawing_area();
-                draw_page(&root, page)?;
+                draw_page(&root, page, &mut Overlay::default())?;
                 root.present().map_err(|e| VizError::Draw(e.to_string()))?;
             }
             Ok(text.into_bytes())
         }
         ImageFormat::Png => {
             let mut pixels = vec![0u8; 3 * w as usize * h as usize];
+            // The curves anti-aliased, over what plotters draws.
+            let mut overlay = Overlay::active();
             {
                 // Text placed glyph by glyph with kerning, as the SVG's viewer places it.
                 let backend = Typeset::new(BitMapBackend::with_buffer(&mut pixels, (w, h)), font, true);
                 let root = backend.into_drawing_area();
-                draw_page(&root, page)?;
+                draw_page(&root, page, &mut overlay)?;
                 root.present().map_err(|e| VizError::Draw(e.to_string()))?;
             }
+            overlay.paint(&mut pixels, w, h);
             crate::plot::encode_png(&pixels, w, h)
         }
     }
 }
 
-fn draw_page<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, page: &ChartPage) -> Result<(), VizError>
+fn draw_page<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    page: &ChartPage,
+    overlay: &mut Overlay,
+) -> Result<(), VizError>
 where
     DB::ErrorType: 'static,
 {
@@ -139,12 +147,16 @@ where
     let rows = page.charts.len().div_ceil(cols);
     let cells = area.split_evenly((rows, cols));
     for (chart, cell) in page.charts.iter().zip(cells.iter()) {
-        draw_chart(cell, chart)?;
+        draw_chart(cell, chart, overlay)?;
     }
     Ok(())
 }
 
-fn draw_chart<DB: DrawingBackend>(cell: &DrawingArea<DB, Shift>, chart: &Chart) -> Result<(), VizError>
+fn draw_chart<DB: DrawingBackend>(
+    cell: &DrawingArea<DB, Shift>,
+    chart: &Chart,
+    overlay: &mut Overlay,
+) -> Result<(), VizError>
 where
     DB::ErrorType: 'static,
 {
@@ -177,9 +189,13 @@ where
         .y_label_area_size(70)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(draw_err)?;
+    let map = PixelMap::of(&ctx, (x0, x1), (y0, y1));
+    // Descriptions no longer than their axes, so that the rotated one never runs past the plot.
+    let y_label = crate::place::fit(cell, &chart.y_label, 13.0, map.clip[3] - map.clip[1]);
+    let x_label = crate::place::fit(cell, &chart.x_label, 13.0, map.clip[2] - map.clip[0]);
     ctx.configure_mesh()
-        .x_desc(chart.x_label.as_str())
-        .y_desc(chart.y_label.as_str())
+        .x_desc(x_label.as_str())
+        .y_desc(y_label.as_str())
         .label_style(("sans-serif", 12))
         .axis_desc_style(("sans-serif", 13))
         .light_line_style(RGBColor(240, 240, 240))
@@ -198,21 +214,36 @@ where
     if y0 < 0.0 && y1 > 0.0 {
         ctx.draw_series(LineSeries::new([(x0, 0.0), (x1, 0.0)], grey)).map_err(draw_err)?;
     }
+    let mut drawn = Vec::new();
     for (i, curve) in chart.curves.iter().enumerate() {
         let color = PALETTE[i % PALETTE.len()];
         let pts: Vec<(f64, f64)> =
             curve.points.iter().copied().filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
-        ctx.draw_series(LineSeries::new(pts, color.stroke_width(2)))
+        drawn.push(pts.iter().map(|&p| map.point(p)).collect::<Vec<_>>());
+        // In a PNG the overlay draws the curve anti-aliased; plotters an empty series, for the
+        // legend's entry.
+        let shown = if overlay.active {
+            overlay.strokes.push(map.stroke(pts, color, 2.0));
+            Vec::new()
+        } else {
+            pts
+        };
+        ctx.draw_series(LineSeries::new(shown, color.stroke_width(2)))
             .map_err(draw_err)?
             .label(curve.label.as_str())
             .legend(move |(x, y)| PathElement::new([(x, y), (x + 18, y)], color.stroke_width(2)));
     }
-    if chart.curves.iter().any(|c| !c.label.is_empty()) {
+    // Where it covers no curve (plotters would put it in a corner regardless); left off a plot
+    // too small to hold it.
+    let names: Vec<&str> = chart.curves.iter().map(|c| c.label.as_str()).collect();
+    let size = crate::place::legend_size(cell, &names, 12.0);
+    let spot = crate::place::legend_spot(map.clip, size, &drawn);
+    if let (true, Some((lx, ly))) = (chart.curves.iter().any(|c| !c.label.is_empty()), spot) {
         ctx.configure_series_labels()
             .background_style(WHITE.mix(0.85))
             .border_style(RGBColor(200, 200, 200))
             .label_font(("sans-serif", 12))
-            .position(SeriesLabelPosition::UpperRight)
+            .position(SeriesLabelPosition::Coordinate(lx, ly))
             .draw()
             .map_err(draw_err)?;
     }

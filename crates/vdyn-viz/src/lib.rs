@@ -37,10 +37,12 @@ pub mod charts;
 pub mod course;
 pub mod curves;
 pub mod diagram;
+mod place;
 pub mod player;
 pub mod plot;
 pub mod run;
 pub mod shape;
+mod smooth;
 pub mod typeset;
 
 pub use course::Course;

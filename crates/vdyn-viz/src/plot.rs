@@ -17,6 +17,7 @@
 use crate::VizError;
 use crate::course::Course;
 use crate::run::{self, Run};
+use crate::smooth::{Overlay, PixelMap};
 use crate::typeset::Typeset;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -283,19 +284,22 @@ pub fn render_plot(
             {
                 let backend = Typeset::new(SVGBackend::with_string(&mut text, (w, h)), font, false);
                 let root = backend.into_drawing_area();
-                draw(&root, t, &panels, course, &options.title)?;
+                draw(&root, t, &panels, course, &options.title, &mut Overlay::default())?;
                 root.present().map_err(|e| VizError::Draw(e.to_string()))?;
             }
             Ok(text.into_bytes())
         }
         ImageFormat::Png => {
             let mut pixels = vec![0u8; 3 * w as usize * h as usize];
+            // The series anti-aliased, over what plotters draws.
+            let mut overlay = Overlay::active();
             {
                 let backend = Typeset::new(BitMapBackend::with_buffer(&mut pixels, (w, h)), font, true);
                 let root = backend.into_drawing_area();
-                draw(&root, t, &panels, course, &options.title)?;
+                draw(&root, t, &panels, course, &options.title, &mut overlay)?;
                 root.present().map_err(|e| VizError::Draw(e.to_string()))?;
             }
+            overlay.paint(&mut pixels, w, h);
             encode_png(&pixels, w, h)
         }
     }
@@ -514,6 +518,7 @@ fn draw<DB: DrawingBackend>(
     panels: &[Panel],
     course: Option<&Course>,
     title: &str,
+    overlay: &mut Overlay,
 ) -> Result<(), VizError>
 where
     DB::ErrorType: 'static,
@@ -592,7 +597,6 @@ where
             let bottom = i + cols >= shown.len();
             let plot_h = f64::from(cell.dim_in_pixel().1) - 12.0 - if bottom { 46.0 } else { 22.0 };
             let y_ticks = vertical_ticks(lo, hi, plot_h, 5);
-            let y_desc = format!("{} [{}]", display.label, display.unit);
             let mut chart = ChartBuilder::on(cell)
                 .margin_top(10)
                 .margin_bottom(2)
@@ -602,6 +606,15 @@ where
                 .y_label_area_size(y_area)
                 .build_cartesian_2d(tmin..tmax, lo..hi)
                 .map_err(draw_err)?;
+            // No longer than the plot is high: a longer rotated description would run past the
+            // panel into the tick labels of the one above or below, or the title.
+            let rows = chart.plotting_area().get_pixel_range().1;
+            let y_desc = crate::place::fit(
+                cell,
+                &format!("{} [{}]", display.label, display.unit),
+                f64::from(DESC_FONT),
+                f64::from(rows.end - rows.start) - 2.0,
+            );
             let y_fmt = |v: &f64| y_ticks.label(*v);
             let x_fmt = |v: &f64| t_ticks.label(*v);
             let mut mesh = chart.configure_mesh();
@@ -619,7 +632,12 @@ where
             }
             mesh.draw().map_err(draw_err)?;
             let pts = envelope(t, values, MAX_BUCKETS);
-            chart.draw_series(LineSeries::new(pts, LINE.stroke_width(2))).map_err(draw_err)?.label(*name);
+            if overlay.active {
+                let map = PixelMap::of(&chart, (tmin, tmax), (lo, hi));
+                overlay.strokes.push(map.stroke(pts, LINE, 2.0));
+            } else {
+                chart.draw_series(LineSeries::new(pts, LINE.stroke_width(2))).map_err(draw_err)?.label(*name);
+            }
         }
     }
     if let (Some(right), Some(Panel::Path { x, y }), Some(((mut x0, mut x1), (mut y0, mut y1)))) =
@@ -690,10 +708,12 @@ where
             .map_err(draw_err)?;
         let x_fmt = |v: &f64| x_ticks.label(*v);
         let y_fmt = |v: &f64| y_ticks.label(*v);
+        let rows = chart.plotting_area().get_pixel_range().1;
+        let path_rows = f64::from(rows.end - rows.start);
         chart
             .configure_mesh()
             .x_desc("x (east) [m]")
-            .y_desc("y (north) [m]")
+            .y_desc(crate::place::fit(&body, "y (north) [m]", f64::from(DESC_FONT), path_rows - 2.0))
             .label_style(("sans-serif", TICK_FONT))
             .axis_desc_style(("sans-serif", DESC_FONT))
             .light_line_style(RGBColor(240, 240, 240))
@@ -735,12 +755,24 @@ where
         {
             thinned.push(last);
         }
-        chart.draw_series(LineSeries::new(thinned, LINE.stroke_width(2))).map_err(draw_err)?;
-        if let (Some(&xs), Some(&ys)) = (x.first(), y.first()) {
-            chart.draw_series(std::iter::once(Circle::new((xs, ys), 4, START.filled()))).map_err(draw_err)?;
-        }
-        if let (Some(&xe), Some(&ye)) = (x.last(), y.last()) {
-            chart.draw_series(std::iter::once(Circle::new((xe, ye), 4, END.filled()))).map_err(draw_err)?;
+        let ends = [(x.first(), y.first(), START), (x.last(), y.last(), END)];
+        if overlay.active {
+            let map = PixelMap::of(&chart, (x0, x1), (y0, y1));
+            overlay.strokes.push(map.stroke(thinned, LINE, 2.0));
+            for (xe, ye, colour) in ends {
+                if let (Some(&xe), Some(&ye)) = (xe, ye) {
+                    overlay.strokes.push(map.stroke([(xe, ye)], colour, 9.0));
+                }
+            }
+        } else {
+            chart.draw_series(LineSeries::new(thinned, LINE.stroke_width(2))).map_err(draw_err)?;
+            for (xe, ye, colour) in ends {
+                if let (Some(&xe), Some(&ye)) = (xe, ye) {
+                    chart
+                        .draw_series(std::iter::once(Circle::new((xe, ye), 4, colour.filled())))
+                        .map_err(draw_err)?;
+                }
+            }
         }
     }
     Ok(())
@@ -749,6 +781,41 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn rotated_axis_titles_overlap_no_other_text_down_to_the_smallest_size() {
+        let mut csv = String::from("t,speed,yaw_rate,lat_accel,steer,x,y\n");
+        for i in 0..200 {
+            let t = f64::from(i) * 0.025;
+            let s = t.sin();
+            csv += &format!(
+                "{t},16.6,{},{},{},{},{}\n",
+                0.5 * s,
+                8.0 * s,
+                0.08 * s,
+                16.6 * t,
+                2.0 * (0.5 * t).sin()
+            );
+        }
+        let run = Run::from_csv(&csv, "r.csv").unwrap();
+        for (w, h) in [(200, 150), (300, 200), (400, 300), (640, 480), (1200, 800)] {
+            let opts = PlotOptions { width: w, height: h, ..Default::default() };
+            let svg = String::from_utf8(render_plot(&run, None, &opts, ImageFormat::Svg).unwrap()).unwrap();
+            let labels = crate::place::svg::labels(&svg);
+            let rotated: Vec<_> = labels.iter().filter(|l| l.rotated).collect();
+            // In full where there is room; shortened, or left off, where the plots are too low.
+            if w >= 1200 {
+                assert!(rotated.iter().any(|l| l.text == "lateral accel. [m/s²]"), "{w}x{h}: {rotated:?}");
+            }
+            for r in &rotated {
+                for o in labels.iter().filter(|l| !l.rotated) {
+                    let (a, b) = (r.boxed, o.boxed);
+                    let apart = a[2] <= b[0] || b[2] <= a[0] || a[3] <= b[1] || b[3] <= a[1];
+                    assert!(apart, "{w}x{h}: `{}` {a:?} overlaps `{}` {b:?}", r.text, o.text);
+                }
+            }
+        }
+    }
 
     #[test]
     fn an_unknown_column_is_named_with_the_nearest() {
