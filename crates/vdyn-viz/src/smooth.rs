@@ -57,7 +57,8 @@ fn distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
     (p[0] - a[0] - t * dx).hypot(p[1] - a[1] - t * dy)
 }
 
-fn paint(rgb: &mut [u8], w: u32, h: u32, s: &Stroke) {
+/// Paints one stroke into `rgb` (8-bit RGB, `w` × `h` pixels, rows top to bottom).
+pub(crate) fn paint(rgb: &mut [u8], w: u32, h: u32, s: &Stroke) {
     let half = 0.5 * s.width;
     let reach = half + 1.0;
     let finite: Vec<[f64; 2]> =
@@ -116,6 +117,67 @@ fn paint(rgb: &mut [u8], w: u32, h: u32, s: &Stroke) {
                 for (v, &target) in pixel.iter_mut().zip(&colour) {
                     let blended = f32::from(*v) * (1.0 - c) + f32::from(target) * c;
                     *v = blended.round().clamp(0.0, 255.0) as u8;
+                }
+            }
+        }
+    }
+}
+
+/// Fills the polygon `points` [px] (even–odd rule) into `rgb` with `colour`, each pixel covered
+/// in proportion: four sample rows per pixel, each span's ends to the exact fraction of a pixel.
+pub(crate) fn fill(rgb: &mut [u8], w: u32, h: u32, points: &[[f64; 2]], colour: RGBColor) {
+    const SUB: usize = 4;
+    let pts: Vec<[f64; 2]> =
+        points.iter().copied().filter(|p| p[0].is_finite() && p[1].is_finite()).collect();
+    if pts.len() < 3 {
+        return;
+    }
+    let lo_x = pts.iter().map(|p| p[0]).fold(f64::INFINITY, f64::min).floor().max(0.0);
+    let hi_x = pts.iter().map(|p| p[0]).fold(f64::NEG_INFINITY, f64::max).ceil().min(f64::from(w));
+    let lo_y = pts.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min).floor().max(0.0);
+    let hi_y = pts.iter().map(|p| p[1]).fold(f64::NEG_INFINITY, f64::max).ceil().min(f64::from(h));
+    if hi_x <= lo_x || hi_y <= lo_y {
+        return;
+    }
+    let (x0, bw) = (lo_x as usize, (hi_x - lo_x) as usize);
+    let target = [colour.0, colour.1, colour.2];
+    let mut row = vec![0.0_f32; bw];
+    let mut xs: Vec<f64> = Vec::new();
+    for j in lo_y as usize..hi_y as usize {
+        row.iter_mut().for_each(|c| *c = 0.0);
+        for k in 0..SUB {
+            let y = j as f64 + (k as f64 + 0.5) / SUB as f64;
+            xs.clear();
+            for (i, a) in pts.iter().enumerate() {
+                let b = pts[(i + 1) % pts.len()];
+                if (a[1] <= y) != (b[1] <= y) {
+                    xs.push(a[0] + (y - a[1]) * (b[0] - a[0]) / (b[1] - a[1]));
+                }
+            }
+            xs.sort_by(f64::total_cmp);
+            for span in xs.chunks_exact(2) {
+                let (s0, s1) = (span[0].max(lo_x), span[1].min(hi_x));
+                if s1 <= s0 {
+                    continue;
+                }
+                let (i0, i1) = (s0.floor() as usize, (s1.ceil() as usize).min(x0 + bw));
+                for i in i0..i1 {
+                    let cover = (s1.min(i as f64 + 1.0) - s0.max(i as f64)).max(0.0);
+                    if let Some(c) = row.get_mut(i - x0) {
+                        *c += (cover / SUB as f64) as f32;
+                    }
+                }
+            }
+        }
+        for (i, &c) in row.iter().enumerate() {
+            if c <= 0.0 {
+                continue;
+            }
+            let c = c.min(1.0);
+            let at = 3 * (j * w as usize + x0 + i);
+            if let Some(pixel) = rgb.get_mut(at..at + 3) {
+                for (v, &t) in pixel.iter_mut().zip(&target) {
+                    *v = (f32::from(*v) * (1.0 - c) + f32::from(t) * c).round().clamp(0.0, 255.0) as u8;
                 }
             }
         }
@@ -191,6 +253,19 @@ mod tests {
                 (0..h as usize).map(|j| 1.0 - f64::from(rgb[3 * (j * w as usize + i)]) / 255.0).sum();
             assert!((ink - 2.0).abs() < 0.1, "column {i}: {ink} px of ink");
         }
+    }
+
+    #[test]
+    fn a_filled_square_covers_its_area_and_its_edge_pixels_in_part() {
+        // A 10.5 px square from (2.25, 3): pixel column 2 is three quarters inside it.
+        let (w, h) = (20u32, 20u32);
+        let mut rgb = vec![255u8; 3 * (w * h) as usize];
+        fill(&mut rgb, w, h, &[[2.25, 3.0], [12.75, 3.0], [12.75, 13.5], [2.25, 13.5]], RGBColor(0, 0, 0));
+        let ink: f64 = rgb.chunks(3).map(|p| 1.0 - f64::from(p[0]) / 255.0).sum();
+        assert!((ink - 10.5 * 10.5).abs() < 0.5, "{ink}");
+        assert_eq!(rgb[3 * (5 * w as usize + 6)], 0, "inside");
+        let edge = rgb[3 * (5 * w as usize + 2)];
+        assert!((55..=75).contains(&edge), "a three-quarters covered edge pixel: {edge}");
     }
 
     #[test]

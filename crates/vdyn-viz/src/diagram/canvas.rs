@@ -764,86 +764,88 @@ impl Figure {
         s
     }
 
-    /// The figure as PNG bytes: the same shapes drawn into a bitmap, text with the embedded font.
+    /// The figure as PNG bytes: the same shapes painted in order into a bitmap, anti-aliased
+    /// (lines, outlines and fills by their coverage of each pixel), text with
+    /// the embedded font.
     pub fn to_png(&self) -> Result<Vec<u8>, VizError> {
+        use crate::smooth::{Stroke, fill, paint};
         register_font()?;
         let font = ab_glyph::FontRef::try_from_slice(FONT)
             .map_err(|_| VizError::Draw("the embedded font could not be loaded".to_string()))?;
         let (w, h) = (self.width, self.height);
         let mut pixels = vec![255u8; 3 * w as usize * h as usize];
-        {
-            let backend = Typeset::new(BitMapBackend::with_buffer(&mut pixels, (w, h)), font, true);
-            let root = backend.into_drawing_area();
-            let err = |e: DrawingAreaErrorKind<_>| VizError::Draw(e.to_string());
-            let px = |p: &P| (p[0].round() as i32, p[1].round() as i32);
-            for it in self.groups.iter().flat_map(|g| g.items.iter()) {
-                let stroke = it.stroke.map(Colour::rgb);
-                let width = it.width.round().max(1.0) as u32;
-                match &it.shape {
-                    Shape::Line { a, b, dash } => {
-                        let Some(c) = stroke else { continue };
-                        let style = c.stroke_width(width);
-                        if *dash > 0.0 {
-                            let l = len(sub(*b, *a));
-                            let d = unit(sub(*b, *a));
-                            let mut t = 0.0;
-                            while t < l {
-                                let e = (t + dash).min(l);
-                                root.draw(&PathElement::new(
-                                    vec![px(&add(*a, mul(d, t))), px(&add(*a, mul(d, e)))],
-                                    style,
-                                ))
-                                .map_err(err)?;
-                                t += 2.0 * dash;
-                            }
-                        } else {
-                            root.draw(&PathElement::new(vec![px(a), px(b)], style)).map_err(err)?;
+        let everywhere = [0.0, 0.0, f64::from(w), f64::from(h)];
+        let stroke = |points: Vec<P>, colour: Colour, width: f64| Stroke {
+            points,
+            colour: colour.rgb(),
+            width: width.max(1.0),
+            clip: everywhere,
+        };
+        for it in self.groups.iter().flat_map(|g| g.items.iter()) {
+            match &it.shape {
+                Shape::Line { a, b, dash } => {
+                    let Some(c) = it.stroke else { continue };
+                    if *dash > 0.0 {
+                        let l = len(sub(*b, *a));
+                        let d = unit(sub(*b, *a));
+                        let mut t = 0.0;
+                        while t < l {
+                            let e = (t + dash).min(l);
+                            let s = stroke(vec![add(*a, mul(d, t)), add(*a, mul(d, e))], c, it.width);
+                            paint(&mut pixels, w, h, &s);
+                            t += 2.0 * dash;
                         }
-                    }
-                    Shape::Poly { points, closed } => {
-                        let pts: Vec<(i32, i32)> = points.iter().map(px).collect();
-                        if let Some(f) = it.fill {
-                            root.draw(&Polygon::new(pts.clone(), f.rgb().filled())).map_err(err)?;
-                        }
-                        if let Some(c) = stroke {
-                            let mut path = pts.clone();
-                            if *closed && !pts.is_empty() {
-                                path.push(pts[0]);
-                            }
-                            root.draw(&PathElement::new(path, c.stroke_width(width))).map_err(err)?;
-                        }
-                    }
-                    Shape::Circle { c, r } => {
-                        let r = r.round().max(1.0) as i32;
-                        if let Some(f) = it.fill {
-                            root.draw(&Circle::new(px(c), r, f.rgb().filled())).map_err(err)?;
-                        }
-                        if let Some(s) = stroke {
-                            // As a polygon: plotters' stroked circle leaves gaps at wide strokes.
-                            let rim: Vec<(i32, i32)> = (0..=96)
-                                .map(|i| {
-                                    let t = std::f64::consts::TAU * f64::from(i) / 96.0;
-                                    px(&add(*c, [f64::from(r) * t.cos(), f64::from(r) * t.sin()]))
-                                })
-                                .collect();
-                            root.draw(&PathElement::new(rim, s.stroke_width(width))).map_err(err)?;
-                        }
-                    }
-                    Shape::Text { p, text, size, anchor } => {
-                        let h = match anchor {
-                            Anchor::Start => HPos::Left,
-                            Anchor::Middle => HPos::Center,
-                            Anchor::End => HPos::Right,
-                        };
-                        let colour = it.stroke.unwrap_or(INK).rgb();
-                        let style = TextStyle::from(("sans-serif", size * SIZE_PER_EM).into_font())
-                            .color(&colour)
-                            .pos(Pos::new(h, VPos::Center));
-                        root.draw(&Text::new(text.clone(), px(p), style)).map_err(err)?;
+                    } else {
+                        paint(&mut pixels, w, h, &stroke(vec![*a, *b], c, it.width));
                     }
                 }
+                Shape::Poly { points, closed } => {
+                    if let Some(f) = it.fill {
+                        fill(&mut pixels, w, h, points, f.rgb());
+                    }
+                    if let Some(c) = it.stroke {
+                        let mut path = points.clone();
+                        if *closed && !points.is_empty() {
+                            path.push(points[0]);
+                        }
+                        paint(&mut pixels, w, h, &stroke(path, c, it.width));
+                    }
+                }
+                Shape::Circle { c, r } => {
+                    if let Some(f) = it.fill {
+                        // A dot of diameter 2r.
+                        paint(&mut pixels, w, h, &Stroke { width: 2.0 * r, ..stroke(vec![*c], f, 1.0) });
+                    }
+                    if let Some(s) = it.stroke {
+                        let rim: Vec<P> = (0..=96)
+                            .map(|i| {
+                                let t = std::f64::consts::TAU * f64::from(i) / 96.0;
+                                add(*c, [r * t.cos(), r * t.sin()])
+                            })
+                            .collect();
+                        paint(&mut pixels, w, h, &stroke(rim, s, it.width));
+                    }
+                }
+                Shape::Text { p, text, size, anchor } => {
+                    // Each text drawn by plotters in its turn, over what is painted before it.
+                    let backend =
+                        Typeset::new(BitMapBackend::with_buffer(&mut pixels, (w, h)), font.clone(), true);
+                    let root = backend.into_drawing_area();
+                    let hp = match anchor {
+                        Anchor::Start => HPos::Left,
+                        Anchor::Middle => HPos::Center,
+                        Anchor::End => HPos::Right,
+                    };
+                    let colour = it.stroke.unwrap_or(INK).rgb();
+                    let style = TextStyle::from(("sans-serif", size * SIZE_PER_EM).into_font())
+                        .color(&colour)
+                        .pos(Pos::new(hp, VPos::Center));
+                    let at = (p[0].round() as i32, p[1].round() as i32);
+                    root.draw(&Text::new(text.clone(), at, style))
+                        .map_err(|e| VizError::Draw(e.to_string()))?;
+                    root.present().map_err(|e| VizError::Draw(e.to_string()))?;
+                }
             }
-            root.present().map_err(|e| VizError::Draw(e.to_string()))?;
         }
         encode_png(&pixels, w, h)
     }
