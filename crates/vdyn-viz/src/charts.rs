@@ -2,8 +2,9 @@
 //! loads, Gillespie's classic figure; speed and gear against time; brake proportioning curves).
 //!
 //! A [`Chart`] is one panel with named series; [`render_charts`] stacks panels vertically into
-//! one SVG or PNG. Units belong in the axis labels the caller writes. Like the rest of the crate
-//! this module does no I/O.
+//! one SVG or PNG. Units belong in the axis labels the caller writes. The legend goes where it
+//! covers no series; in PNG the series are painted anti-aliased. Like the rest of the crate this
+//! module does no I/O.
 
 use crate::VizError;
 use crate::plot::ImageFormat;

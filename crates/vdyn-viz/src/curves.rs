@@ -3,7 +3,8 @@
 //!
 //! The renderer knows nothing about tires: the caller gives each chart its axis labels (with
 //! units) and its curves already in the units to show. A chart with `equal_scale` draws both
-//! axes at the same scale (the friction envelope, where F_x and F_y compare as a vector).
+//! axes at the same scale (the friction envelope, where F_x and F_y compare as a vector). The
+//! legend goes where it covers no curve; in PNG the curves are painted anti-aliased.
 
 use crate::VizError;
 use crate::plot::{ImageFormat, register_font};

@@ -13,6 +13,10 @@
 //!
 //! Long runs are thinned for drawing by keeping, in each of at most 2,000 time buckets, the
 //! sample with the smallest and the one with the largest value, so that peaks survive.
+//!
+//! In PNG the series and the path's end markers are painted anti-aliased from sub-pixel
+//! coordinates over what plotters draws (plotters' own bitmap lines stair-step). A rotated axis
+//! description longer than its plot is high is shortened to fit, keeping its unit.
 
 use crate::VizError;
 use crate::course::Course;
