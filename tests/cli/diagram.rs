@@ -965,12 +965,35 @@ fn wheel_loads_plan_view_is_the_rectangle_closed_form() {
         close(value(p.label()), load, 5e-4, &format!("wheel {wheel} label `{}`", p.label()));
         assert!(p.label().starts_with(&format!("N{wheel} = ")), "{}", p.label());
     }
-    let res = part(&ps, "marker", "resultant");
+    let plan: Vec<Part> = ps.iter().filter(|p| p.panel.is_empty()).cloned().collect();
+    let res = part(&plan, "marker", "resultant");
     let at = res.centre.unwrap();
     close((at[0] - cg[0]) / per_m, -h * ax, 2e-3, "resultant x");
     close((at[1] - cg[1]) / per_m, -h * ay, 2e-3, "resultant y");
     assert!(res.label().contains("inside the polygon"), "{}", res.label());
     assert!(!ps.iter().any(|p| p.class == "edge"), "a body that stands has no tipping edge");
+    // The elevations: from the side the inertia M a_x at the CG, h above the ground, and the
+    // resultant's line of action through the CG to the ground at X = −h a_x/g; from behind the
+    // same with a_y and Y.
+    for (view, inertia, accel, dim) in [("side", "Ma", ax, "X"), ("rear", "Ma_y", ay, "Y")] {
+        // The view's own parts, with the scale bars.
+        let p: Vec<Part> =
+            panel(&ps, view).into_iter().filter(|q| q.panel == view || q.class == "scale").collect();
+        force_is(&p, "W", w);
+        force_is(&p, inertia, m * accel * g);
+        close(part(&p, "force", inertia).direction_deg().abs(), 180.0, 1e-3, &format!("{view}: inertia"));
+        let cg = part(&p, "marker", "CG").centre.unwrap();
+        let foot = part(&p, "marker", "resultant").centre.unwrap();
+        close((foot[1] - cg[1]) / per_m, h, 2e-3, &format!("{view}: CG height"));
+        close((foot[0] - cg[0]) / per_m, -h * accel, 2e-3, &format!("{view}: resultant"));
+        let d = part(&p, "dimension", dim);
+        close(d.length() / per_m, h * accel, 2e-3, &format!("{view}: {dim}"));
+        let l = part(&p, "line-of-action", view).line.unwrap();
+        let off = ((cg[0] - l[0]) * (l[3] - l[1]) - (cg[1] - l[1]) * (l[2] - l[0])).abs()
+            / (l[2] - l[0]).hypot(l[3] - l[1]);
+        assert!(off < 0.05, "{view}: the line of action misses the CG by {off} px");
+        close(part(&p, "dimension", "h").length() / per_m, h, 2e-3, &format!("{view}: h"));
+    }
 }
 
 #[test]

@@ -7,13 +7,146 @@
 //! scale (the key circle under the figure), the CG and the resultant, the point where the line
 //! of action of weight, inertia and drag meets the ground plane. A wheel that lifts off is a
 //! cross with no circle; when the resultant leaves the polygon no loads exist, the body tips,
-//! and the edge it tips about is drawn.
+//! and the edge it tips about is drawn. Under the plan, a side and a rear elevation to the same
+//! length scale and one force scale show where the resultant comes from: the weight (tilted by
+//! the grade in the side view), the inertia force −M a at the CG, the drag at h_a, and their
+//! resultant's line of action meeting the ground at X and Y.
 
 use super::canvas::{BLUE, Figure, GREY, INK, ORANGE, P, PALE, RED, Scene, Shape, nice, num, v, with_unit};
 use vdyn::statics::{LoadLaw, WheelLoadCase, WheelLoads, support_polygon, tipping_edge};
 
 /// The largest load circle's radius at most [px].
 const BIGGEST: f64 = 60.0;
+
+/// The side and rear elevations, on one ground line below `top` [px] (the side view under the plan,
+/// sharing its x; the rear view right of `right`): the CG at its height h, the weight coming down
+/// onto it (its component in the view's plane), the inertia force −M a at it, the drag at h_a,
+/// and the line of action of their resultant down to the ground at X (side) and Y (rear), each
+/// with its dimension. Returns the lowest page y used, the force scale [px/N] and the largest
+/// force drawn [N].
+fn elevations(
+    sc: &mut Scene,
+    case: &WheelLoadCase,
+    r: &WheelLoads,
+    k: f64,
+    top: f64,
+    right: f64,
+) -> (f64, f64, f64) {
+    let (h, m, w) = (case.cg_height, case.mass, r.weight_n);
+    let (sin, cos) = (case.grade.sin, case.grade.cos);
+    let max = [w, (m * case.accel).abs(), (m * case.lateral_accel).abs(), case.drag.abs()]
+        .into_iter()
+        .fold(0.0, f64::max);
+    let px_per_n = 110.0 / max.max(f64::MIN_POSITIVE);
+    let ground = top + 30.0 + w * px_per_n + h * k;
+    let xs: Vec<f64> = case.positions.iter().map(|p| p.0).collect();
+    let ys: Vec<f64> = case.positions.iter().map(|p| p.1).collect();
+    let span = |v: &[f64], extra: f64| {
+        let lo = v.iter().copied().fold(extra.min(0.0), f64::min);
+        let hi = v.iter().copied().fold(extra.max(0.0), f64::max);
+        (lo, hi)
+    };
+    let (x_lo, x_hi) = span(&xs, r.resultant_x_m);
+    let (y_lo, y_hi) = span(&ys, r.resultant_y_m);
+    let rear_origin = right + 140.0 - k * y_lo;
+    // (view, page x of the CG's foot, in-plane force (along, up) on the body [N], resultant's
+    // distance along the ground [m], contacts along the view, its extent)
+    let views = [
+        ("side", 0.0, (-w * sin - m * case.accel - case.drag, -w * cos), r.resultant_x_m, xs, (x_lo, x_hi)),
+        ("rear", rear_origin, (-m * case.lateral_accel, -w * cos), r.resultant_y_m, ys, (y_lo, y_hi)),
+    ];
+    for (view, ox, (fa, fz), res, contacts, (lo, hi)) in views {
+        sc.panel = view.to_string();
+        let p = |along: f64, z: f64| -> P { [ox + k * along, ground - k * z] };
+        sc.ground(v::add(p(lo, 0.0), [-50.0, 0.0]), v::add(p(hi, 0.0), [50.0, 0.0]));
+        let caption = if view == "side" {
+            "from the right side (x forward, z up)"
+        } else {
+            "from behind (y right, z up)"
+        };
+        let g = sc.group("caption", view);
+        sc.text(
+            g,
+            v::add(p(lo, 0.0), [-50.0, -(h * k + w * px_per_n + 20.0)]),
+            caption,
+            14.0,
+            super::canvas::Anchor::Start,
+            GREY,
+        );
+        let dots = sc.group("", "");
+        for c in contacts {
+            sc.push(dots, Shape::Circle { c: p(c, 0.0), r: 3.5 }, None, Some(INK), 0.0);
+        }
+        let cg = p(0.0, h);
+        sc.marker("CG", cg, 5.0, INK, "", [0.0, 0.0]);
+        // The weight (its component in this plane) down onto the CG.
+        let (wa, wz) = if view == "side" { (-w * sin, -w * cos) } else { (0.0, -w * cos) };
+        let wdir = [wa, -wz];
+        let w_tail = v::sub(cg, v::mul(wdir, px_per_n));
+        let w_text = if view == "rear" && case.grade.angle != 0.0 {
+            format!("W cos θ = {}", with_unit(w * cos, "N"))
+        } else {
+            format!("W = {}", with_unit(w, "N"))
+        };
+        sc.arrow("force", "W", w_tail, cg, INK, &w_text, true);
+        let (inertia, symbol, name) = if view == "side" {
+            (-m * case.accel, "Ma", "(W/g)·a_x")
+        } else {
+            (-m * case.lateral_accel, "Ma_y", "(W/g)·a_y")
+        };
+        if inertia != 0.0 {
+            sc.arrow(
+                "force",
+                symbol,
+                cg,
+                v::add(cg, [inertia * px_per_n, 0.0]),
+                GREY,
+                &format!("{name} = {}", with_unit(inertia.abs(), "N")),
+                false,
+            );
+        }
+        if view == "side" && case.drag != 0.0 {
+            // At the front, rearward (its line, not its point, is what counts).
+            let at = p(hi, case.drag_height);
+            sc.arrow(
+                "force",
+                "D_A",
+                v::add(at, [case.drag * px_per_n, 0.0]),
+                at,
+                RED,
+                &format!("D_A = {} at h_a = {} m", with_unit(case.drag.abs(), "N"), num(case.drag_height)),
+                true,
+            );
+        }
+        // The line of action of the resultant of weight, inertia and drag, from the ground up to
+        // the CG's height (through the CG itself when there is no drag).
+        if fz < 0.0 {
+            let foot = p(res, 0.0);
+            let at_h = p(res + h * fa / fz, h);
+            let g = sc.group("line-of-action", view);
+            sc.line(g, foot, v::add(at_h, v::mul(v::sub(at_h, foot), 0.25)), RED, 1.2, 5.0);
+            sc.marker("resultant", foot, 6.0, RED, "", [0.0, 0.0]);
+        }
+        let sym = if view == "side" { "X" } else { "Y" };
+        if (res * k).abs() > 1.0 {
+            sc.dimension(
+                sym,
+                p(0.0, 0.0),
+                p(res, 0.0),
+                if res > 0.0 { 26.0 } else { -26.0 },
+                &format!("{sym} = {} m", num(res)),
+            );
+        } else {
+            let g = sc.group("", "");
+            sc.label(g, p(0.0, 0.0), [0.0, 1.0], format!("{sym} = 0 m (resultant under the CG)"), RED);
+        }
+        if h > 0.0 {
+            sc.dimension("h", p(lo, 0.0), p(lo, h), -40.0, &format!("h = {} m", num(h)));
+        }
+    }
+    sc.panel.clear();
+    (ground + 70.0, px_per_n, max)
+}
 
 /// The plan view of the wheel loads of `case` (`r` its [`vdyn::statics::wheel_loads()`]).
 pub fn wheel_loads_diagram(case: &WheelLoadCase, r: &WheelLoads) -> Figure {
@@ -125,9 +258,12 @@ pub fn wheel_loads_diagram(case: &WheelLoadCase, r: &WheelLoads) -> Figure {
     let cg = sc.marker("CG", [0.0, 0.0], 5.0, INK, "", [0.0, 0.0]);
     sc.label(cg, [0.0, 0.0], if apart { v::mul(shift, -1.0) } else { [-1.0, -1.0] }, "CG", INK);
 
-    // Axes, the length bar and the load key under the figure.
-    let low = case.positions.iter().map(|&p| at(p)[1]).chain([shift[1]]).fold(0.0, f64::max) + BIGGEST + 40.0;
+    // The elevations under the plan, then the axes, the length bar and the load key.
+    let plan_low =
+        case.positions.iter().map(|&p| at(p)[1]).chain([shift[1]]).fold(0.0, f64::max) + BIGGEST + 40.0;
     let left = case.positions.iter().map(|&p| at(p)[0]).chain([shift[0]]).fold(0.0, f64::min) - BIGGEST;
+    let right = case.positions.iter().map(|&p| at(p)[0]).chain([shift[0]]).fold(0.0, f64::max) + BIGGEST;
+    let (low, px_per_n, max_force) = elevations(&mut sc, case, r, k, plan_low, right);
     let axes = [left, low];
     let ax = sc.group("", "");
     sc.line(ax, axes, v::add(axes, [40.0, 0.0]), GREY, 1.4, 0.0);
@@ -137,6 +273,8 @@ pub fn wheel_loads_diagram(case: &WheelLoadCase, r: &WheelLoads) -> Figure {
     let bar_at = v::add(axes, [150.0, 10.0]);
     let m = nice(110.0 / k);
     sc.scale_bar("length", bar_at, m * k, &format!("{} m", num(m)), GREY);
+    let f = nice(max_force / 2.0);
+    sc.scale_bar("force", v::add(bar_at, [0.0, 30.0]), f * px_per_n, &with_unit(f, "N"), INK);
     if max_load > 0.0 {
         let key = nice(max_load / 2.0);
         let rk = radius(key);
