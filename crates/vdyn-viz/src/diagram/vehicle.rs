@@ -590,6 +590,7 @@ pub fn limits_diagram(case: &LimitCase, r: &Limits) -> Figure {
                 };
                 let by = match (p.uses, lim.limited_by) {
                     (Use::Tip, _) => "",
+                    (Use::Drive(..), _) if lim.value_g < 0.0 => ": the driven wheels slide, it rolls back",
                     (_, LimitedBy::Tipping) => ", limited by tipping",
                     (_, LimitedBy::Traction) => ", limited by traction",
                 };
