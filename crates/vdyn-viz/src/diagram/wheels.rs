@@ -49,11 +49,13 @@ fn elevations(
     let (x_lo, x_hi) = span(&xs, r.resultant_x_m);
     let (y_lo, y_hi) = span(&ys, r.resultant_y_m);
     let rear_origin = right + 140.0 - k * y_lo;
-    // (view, page x of the CG's foot, in-plane force (along, up) on the body [N], resultant's
+    // (view, page x of the CG's foot, in-plane force (along, up) of weight, inertia and drag on
+    // the body [N] (what the contacts balance: the library's ΣFx, ΣFy and N_tot), resultant's
     // distance along the ground [m], contacts along the view, its extent)
+    let down = -r.total_normal_n;
     let views = [
-        ("side", 0.0, (-w * sin - m * case.accel - case.drag, -w * cos), r.resultant_x_m, xs, (x_lo, x_hi)),
-        ("rear", rear_origin, (-m * case.lateral_accel, -w * cos), r.resultant_y_m, ys, (y_lo, y_hi)),
+        ("side", 0.0, (-r.tractive_force_n, down), r.resultant_x_m, xs, (x_lo, x_hi)),
+        ("rear", rear_origin, (-r.lateral_force_n, down), r.resultant_y_m, ys, (y_lo, y_hi)),
     ];
     for (view, ox, (fa, fz), res, contacts, (lo, hi)) in views {
         sc.panel = view.to_string();
