@@ -48,7 +48,9 @@ fn elevations(
     };
     let (x_lo, x_hi) = span(&xs, r.resultant_x_m);
     let (y_lo, y_hi) = span(&ys, r.resultant_y_m);
-    let rear_origin = right + 140.0 - k * y_lo;
+    // Clear of the side view's drag label, which stands beyond its front.
+    let gap = if case.drag != 0.0 { 300.0 } else { 140.0 };
+    let rear_origin = right.max(k * x_hi + 50.0) + gap - k * y_lo;
     // (view, page x of the CG's foot, in-plane force (along, up) of weight, inertia and drag on
     // the body [N] (what the contacts balance: the library's ΣFx, ΣFy and N_tot), resultant's
     // distance along the ground [m], contacts along the view, its extent)
