@@ -8,12 +8,14 @@ use anyhow::Result;
 use serde::Serialize;
 use vdyn_viz::diagram::Figure;
 
-/// The answer of one command, kept in memory: its `--json` value (when `--json` was asked) and
-/// its diagram (always drawn).
+/// The answer of one command, kept in memory: its `--json` value (when `--json` was asked), its
+/// worked solution (when `--explain` was asked) and its diagram (always drawn).
 #[derive(Default)]
 pub struct Collected {
-    /// The text `--json` prints.
+    /// The text `--json` prints (without the `explanation` that `--explain` adds to it).
     pub json: Option<String>,
+    /// The lines of the worked solution, as `--json --explain` lists them under `explanation`.
+    pub explanation: Option<Vec<String>>,
     /// The figure `--diagram` writes.
     pub figure: Option<Figure>,
 }
@@ -70,6 +72,12 @@ impl Sink {
         warnings: &[String],
     ) -> Result<()> {
         crate::finite::ensure_finite(value)?;
+        if let (Sink::Collect(c), true) = (&mut *self, json) {
+            // Kept apart, so that the JSON is the command's `--json` to the byte.
+            c.explanation = explain.map(|e| e.lines().to_vec());
+            let v = with_warnings(value, warnings)?;
+            return self.json(&v);
+        }
         if json {
             let mut v = with_warnings(value, warnings)?;
             if let (Some(e), Some(obj)) = (explain, v.as_object_mut()) {

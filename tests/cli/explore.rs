@@ -77,6 +77,17 @@ fn same_as_command(server: &Server, path: &str, args: &[&str], name: &str) {
     with_json.push("--json");
     let expected: Value = serde_json::from_str(&text(&with_json)).unwrap();
     assert_eq!(answer["result"], expected, "{path}");
+    // The worked solution is `--explain`'s, where the command has one.
+    let explains = !matches!(args[0], "kinematics" | "steering");
+    if explains {
+        with_json.push("--explain");
+        let explained: Value = serde_json::from_str(&text(&with_json)).unwrap();
+        let lines = explained["explanation"].as_array().unwrap();
+        assert!(lines.len() > 3, "{path}: {lines:?}");
+        assert_eq!(answer["explanation"], explained["explanation"], "{path}");
+    } else {
+        assert_eq!(answer["explanation"], Value::Null, "{path}");
+    }
     let mut with_diagram: Vec<String> = args.iter().map(|s| (*s).to_string()).collect();
     with_diagram.extend(["--diagram".to_string(), svg.display().to_string()]);
     text(&with_diagram);

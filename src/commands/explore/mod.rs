@@ -27,7 +27,8 @@ Routes (GET only):
   /                       the page, self-contained (no external scripts or fonts)
   /api/<analysis>?k=v&…   loads, limits, wheel, friction, kinematics or steering: the keys are the \
 command's options without the leading -- (mass=10kg, force-height=0.6m), the values as on the \
-command line; the answer is {\"result\": <the command's --json>, \"svg\": \"<its --diagram SVG>\"}, \
+command line; the answer is {\"result\": <the command's --json>, \"explanation\": [<the lines of \
+its --explain>] (null for kinematics and steering, which have none), \"svg\": \"<its --diagram SVG>\"}, \
 or status 400 with {\"error\": \"…\"} naming the key, the value and what was expected.
 
 Not yet served: a simulation panel replaying runs in the animation player (use `vdyn simulate` and \
@@ -233,7 +234,8 @@ pub fn analysis(name: &str, query: &[(String, String)]) -> Result<String, String
         return Err(format!("{name}: no diagram is drawn for these inputs"));
     };
     let svg = serde_json::to_string(&figure.to_svg()).map_err(|e| e.to_string())?;
-    Ok(format!("{{\"result\": {}, \"svg\": {svg}}}\n", result.trim_end()))
+    let explanation = serde_json::to_string(&collected.explanation).map_err(|e| e.to_string())?;
+    Ok(format!("{{\"result\": {}, \"explanation\": {explanation}, \"svg\": {svg}}}\n", result.trim_end()))
 }
 
 /// Parses `words` as the options of command `name` and evaluates it into memory.
@@ -245,7 +247,12 @@ fn compute<A: Args + FromArgMatches>(
     let command = crate::args::accept_negative_values(A::augment_args(clap::Command::new(name)))
         .no_binary_name(true)
         .disable_help_flag(true);
-    let parsed = command.try_get_matches_from(words).and_then(|m| A::from_arg_matches(&m)).map_err(|e| {
+    // The worked solution, from the commands that write one.
+    let mut words = words.to_vec();
+    if command.get_arguments().any(|a| a.get_id() == "explain") {
+        words.push("--explain".to_string());
+    }
+    let parsed = command.try_get_matches_from(&words).and_then(|m| A::from_arg_matches(&m)).map_err(|e| {
         let line = crate::one_line_usage_error(&e.to_string());
         line.strip_prefix("error: ").unwrap_or(&line).to_string()
     })?;
