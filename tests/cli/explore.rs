@@ -163,7 +163,7 @@ fn explore_refuses_bad_input_with_a_reason() {
     let server = Server::start();
     let error = |path: &str, status: u16| {
         let (got, body) = server.get(path);
-        assert_eq!(got, status, "{path}: {body}");
+        assert_eq!(got, status, "{path}: {}", &body[..body.len().min(300)]);
         let v: Value = serde_json::from_str(&body).unwrap_or_else(|_| panic!("{path}: not JSON: {body}"));
         v["error"].as_str().unwrap().to_string()
     };
@@ -175,7 +175,8 @@ fn explore_refuses_bad_input_with_a_reason() {
     assert!(e.contains("diagram"), "{e}");
     let e = error("/api/friction?weight=%zz", 400);
     assert!(e.contains("%zz"), "{e}");
-    error("/api/simulate", 404);
+    let e = error("/api/simulate?maneuver=loop", 400);
+    assert!(e.starts_with("maneuver: `loop` is not one of"), "{e}");
     error("/nothing/here", 404);
     let (status, head, _) = server.raw(b"POST / HTTP/1.1\r\nContent-Length: 0\r\n\r\n");
     assert_eq!(status, 405);
@@ -234,4 +235,119 @@ fn explore_turns_away_connections_beyond_its_limit() {
     assert!(reply.starts_with("HTTP/1.1 503 "), "{reply}");
     assert!(reply.contains("too many connections"), "{reply}");
     drop(idle);
+}
+
+/// The bmw-320i's distance from the CG to the rear axle [m] (its preset file).
+const BMW_CG_TO_REAR: f64 = 1.4227170936;
+
+/// Runs `/api/simulate?query` and checks the answer against `vdyn simulate` on the scenario file
+/// (and vehicle file) the answer carries: the same summary as its `--json`, the same player page
+/// as its `--animate`, the same plot as `vdyn plot` of its run file.
+fn simulate_same_as_command(server: &Server, query: &str, name: &str) -> Value {
+    let (status, body) = server.get(&format!("/api/simulate?{query}"));
+    assert_eq!(status, 200, "{query}: {body}");
+    let answer: Value = serde_json::from_str(&body).unwrap();
+    let dir = scratch(name);
+    let scenario = dir.join("scenario.toml");
+    std::fs::write(&scenario, answer["scenario"].as_str().unwrap()).unwrap();
+    if let Some(vehicle) = answer["vehicle_file"].as_str() {
+        std::fs::write(dir.join("vehicle.toml"), vehicle).unwrap();
+    }
+    let (page, run) = (dir.join("page.html"), dir.join("run.csv"));
+    let summary: Value = serde_json::from_str(&text(&[
+        "simulate".as_ref(),
+        scenario.as_os_str(),
+        "--json".as_ref(),
+        "--animate".as_ref(),
+        page.as_os_str(),
+        "-o".as_ref(),
+        run.as_os_str(),
+    ]))
+    .unwrap();
+    assert_eq!(answer["summary"], summary, "{query}");
+    assert_eq!(
+        answer["player"].as_str().unwrap(),
+        std::fs::read_to_string(&page).unwrap(),
+        "{query}: player"
+    );
+    let rows = std::fs::read_to_string(&run).unwrap().lines().filter(|l| !l.starts_with('#')).count() - 1;
+    assert_eq!(answer["rows"], rows, "{query}");
+    let plot = dir.join("plot.svg");
+    let title = format!("vdyn simulate: model {} on {}", summary["model"].as_str().unwrap(), "bmw-320i");
+    text(&[
+        "plot".as_ref(),
+        run.as_os_str(),
+        "-o".as_ref(),
+        plot.as_os_str(),
+        "--size".as_ref(),
+        "1000x760".as_ref(),
+        "--title".as_ref(),
+        title.as_ref(),
+    ]);
+    assert_eq!(answer["plot"].as_str().unwrap(), std::fs::read_to_string(&plot).unwrap(), "{query}: plot");
+    answer
+}
+
+#[test]
+fn explore_simulates_as_vdyn_simulate_does() {
+    let server = Server::start();
+    // The kinematic single-track model after a step steer: yaw rate r = v tan δ / L (CommonRoad
+    // ks, the rear axle moving at v), exactly once the steer has settled.
+    let (v, delta) = (20.0_f64, 2.0_f64.to_radians());
+    let a = simulate_same_as_command(
+        &server,
+        "vehicle=bmw-320i&model=ks&maneuver=step-steer&speed=72%20km/h&steer=2deg",
+        "explore-sim-ks",
+    );
+    let wheelbase = 1.1561957064 + BMW_CG_TO_REAR;
+    // (The summary's final gain r/δ; its peak yaw rate is the CG's, which overshoots while the
+    // steer ramps.)
+    let r = a["summary"]["yaw_rate_gain_per_s"].as_f64().unwrap() * delta;
+    assert!((r - v * delta.tan() / wheelbase).abs() < 1e-9, "yaw rate {r}");
+    assert_eq!(a["vehicle_file"], Value::Null);
+    assert_eq!(a["rows"], 4001);
+    // A vehicle parameter moved: the CG 2 m behind the front axle makes the wheelbase longer.
+    let b = simulate_same_as_command(
+        &server,
+        "vehicle=bmw-320i&model=ks&maneuver=step-steer&speed=72%20km/h&steer=2deg&vehicle.cg_to_front_axle=2m",
+        "explore-sim-ks-long",
+    );
+    let r = b["summary"]["yaw_rate_gain_per_s"].as_f64().unwrap() * delta;
+    assert!((r - v * delta.tan() / (2.0 + BMW_CG_TO_REAR)).abs() < 1e-9, "yaw rate {r}");
+    assert!(b["scenario"].as_str().unwrap().contains("vehicle = \"vehicle.toml\""));
+    // The driven maneuvers run too, with their course drawn.
+    let c =
+        simulate_same_as_command(&server, "model=st&maneuver=lane-change&speed=50km/h", "explore-sim-lane");
+    assert_eq!(c["summary"]["cones_total"].as_u64().map(|n| n > 0), Some(true), "{}", c["summary"]);
+    // Braking at 6 m/s² from 20 m/s stops within v²/2a = 33.3 m, and stands.
+    let d = simulate_same_as_command(
+        &server,
+        "model=ks&maneuver=braking&speed=20m/s&decel=6m/s%5E2",
+        "explore-sim-brake",
+    );
+    let distance = d["summary"]["distance_m"].as_f64().unwrap();
+    assert!((distance - 20.0 * 20.0 / 12.0).abs() < 1e-3, "stopped after {distance} m");
+    assert!(d["summary"]["final_speed_mps"].as_f64().unwrap().abs() < 1e-9, "{}", d["summary"]);
+}
+
+#[test]
+fn explore_refuses_a_simulation_too_large_and_keeps_serving() {
+    let server = Server::start();
+    let error = |query: &str| {
+        let (status, body) = server.get(&format!("/api/simulate?{query}"));
+        assert_eq!(status, 400, "{query}: {}", &body[..body.len().min(300)]);
+        let v: Value = serde_json::from_str(&body).unwrap();
+        v["error"].as_str().unwrap().to_string()
+    };
+    let e = error("duration=1e9s");
+    assert!(e.starts_with("duration: ") && e.contains("at most 60 s"), "{e}");
+    let e = error("duration=60s&step=1e-9s");
+    assert!(e.starts_with("step: ") && e.contains("at most 60000"), "{e}");
+    let e = error("speed=warp9");
+    assert!(e.starts_with("speed: ") && e.contains("warp9"), "{e}");
+    let e = error("model=kst&vehicle=bmw-320i");
+    assert!(e.contains("trailer"), "{e}");
+    let e = error("vehicle.mass=-5kg");
+    assert!(e.starts_with("vehicle.mass: ") && e.contains("mass"), "{e}");
+    assert_eq!(server.get("/api/simulate?model=ks&duration=1s").0, 200);
 }

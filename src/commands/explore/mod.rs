@@ -3,6 +3,7 @@
 //! loopback interface only.
 
 mod http;
+mod simulate;
 
 use super::sink::{Collected, Sink};
 use anyhow::{Context, Result, bail};
@@ -16,7 +17,9 @@ use std::time::Duration;
 /// The long `--help` text (set on the subcommand in `main`, where clap reads it).
 pub const LONG_ABOUT: &str = "Serve the interactive explorer on this machine: a page with one panel per \
 analysis (loads on two axles, limits, wheel, friction, kinematics, steering), each with its inputs \
-as sliders and number fields, its diagram and its numbers, recomputed as the inputs move.
+as sliders and number fields, its diagram, its numbers and its worked solution (--explain), \
+recomputed as the inputs move; and a simulation panel that re-runs a maneuver as the speed or a \
+vehicle parameter moves and replays it in the animation player, with its plots.
 
 The server listens on the loopback interface only (127.0.0.1 or ::1; another address is refused) \
 and opens no browser: it prints `vdyn explore: serving http://127.0.0.1:PORT/ (Ctrl-C stops)` on \
@@ -30,9 +33,13 @@ command's options without the leading -- (mass=10kg, force-height=0.6m), the val
 command line; the answer is {\"result\": <the command's --json>, \"explanation\": [<the lines of \
 its --explain>] (null for kinematics and steering, which have none), \"svg\": \"<its --diagram SVG>\"}, \
 or status 400 with {\"error\": \"…\"} naming the key, the value and what was expected.
-
-Not yet served: a simulation panel replaying runs in the animation player (use `vdyn simulate` and \
-`vdyn animate`).";
+  /api/simulate?k=v&…     a run: vehicle (a preset), model, maneuver (step-steer, sine-with-dwell, \
+lane-change, circle, braking), speed, duration, step, the maneuver's size (steer for the steering \
+maneuvers, radius for circle, decel for braking) and vehicle.<parameter>=value for any key of a \
+vehicle file (vehicle.mass=1500kg); at most 60 s and 60000 steps. The answer is {\"summary\": <vdyn \
+simulate --json>, \"scenario\": \"<the scenario file that reproduces it>\", \"vehicle_file\": \"<the \
+vehicle, when a parameter was changed>\", \"rows\": N, \"player\": \"<the vdyn animate page>\", \"plot\": \
+\"<the vdyn plot SVG>\"}.";
 
 /// Arguments of `vdyn explore`.
 #[derive(Debug, Args)]
@@ -121,11 +128,40 @@ impl Drop for Slot {
     }
 }
 
-/// The page with the preset vehicles' names filled in.
+/// The vehicle parameters the simulation panel offers to move, by their key in a vehicle file.
+const MOVABLE: &[&str] =
+    &["mass", "yaw_inertia", "cg_to_front_axle", "cg_to_rear_axle", "cg_height", "wheel_radius"];
+
+/// The page with the preset vehicles' names, their movable parameters, the models and the
+/// maneuvers filled in.
 fn page() -> String {
     let names: Vec<&str> = vdyn::vehicle::PRESETS.iter().map(|p| p.name).collect();
     let list = serde_json::to_string(&names).unwrap_or_else(|_| "[]".into());
+    // Each preset's value of each movable parameter (SI), for the slider's range.
+    let mut values = serde_json::Map::new();
+    for name in &names {
+        let Ok(vehicle) = vdyn::Vehicle::preset(name) else { continue };
+        let Ok(serde_json::Value::Object(all)) = serde_json::to_value(&vehicle) else { continue };
+        let kept = MOVABLE
+            .iter()
+            .filter_map(|k| all.get(*k).filter(|v| v.is_number()).map(|v| ((*k).to_string(), v.clone())));
+        values.insert((*name).to_string(), serde_json::Value::Object(kept.collect()));
+    }
+    let models: Vec<&str> = vdyn::models::ModelKind::ALL.iter().map(|k| k.name()).collect();
+    let maneuvers: Vec<serde_json::Value> = simulate::MANEUVERS
+        .iter()
+        .map(|m| {
+            serde_json::json!({
+                "name": m.name, "description": m.description, "speed": m.speed,
+                "duration": m.duration, "size": m.size.map(|(key, _, default)| (key, default)),
+            })
+        })
+        .collect();
+    let json = |v: serde_json::Value| v.to_string().replace('<', "\\u003c");
     PAGE.replace("/*PRESETS*/[]", &list)
+        .replace("/*PARAMETERS*/{}", &json(serde_json::Value::Object(values)))
+        .replace("/*MODELS*/[]", &json(serde_json::json!(models)))
+        .replace("/*MANEUVERS*/[]", &json(serde_json::json!(maneuvers)))
 }
 
 /// Answers one connection: reads one request, writes one response, closes.
@@ -172,13 +208,21 @@ fn answer(request: &http::Request, page: &str) -> Vec<u8> {
         return http::response(200, "text/html; charset=utf-8", page.as_bytes());
     }
     match request.path.strip_prefix("/api/") {
+        Some("simulate") => match simulate::simulate(&request.query) {
+            Ok(body) => http::response(200, "application/json", body.as_bytes()),
+            Err(why) => error(400, &why),
+        },
         Some(name) if ANALYSES.contains(&name) => match analysis(name, &request.query) {
             Ok(body) => http::response(200, "application/json", body.as_bytes()),
             Err(why) => error(400, &why),
         },
         _ => error(
             404,
-            &format!("no such page `{}`; the analyses are /api/{}", request.path, ANALYSES.join(", /api/")),
+            &format!(
+                "no such page `{}`; the analyses are /api/{}, and runs /api/simulate",
+                request.path,
+                ANALYSES.join(", /api/")
+            ),
         ),
     }
 }
@@ -209,14 +253,8 @@ pub fn analysis(name: &str, query: &[(String, String)]) -> Result<String, String
                 key.escape_debug()
             ));
         }
-        // A page on this machine may send any text: the explorer reads no file it is named.
-        if key == "vehicle" && !vdyn::vehicle::PRESETS.iter().any(|p| p.name == value.as_str()) {
-            return Err(format!(
-                "vehicle: `{}` is not a preset; the explorer takes preset names only ({}); vehicle \
-                 files go to the command itself",
-                value.escape_debug(),
-                vdyn::vehicle::PRESETS.iter().map(|p| p.name).collect::<Vec<_>>().join(", ")
-            ));
+        if key == "vehicle" {
+            preset(value)?;
         }
         words.push(format!("--{key}={value}"));
     }
@@ -236,6 +274,20 @@ pub fn analysis(name: &str, query: &[(String, String)]) -> Result<String, String
     let svg = serde_json::to_string(&figure.to_svg()).map_err(|e| e.to_string())?;
     let explanation = serde_json::to_string(&collected.explanation).map_err(|e| e.to_string())?;
     Ok(format!("{{\"result\": {}, \"explanation\": {explanation}, \"svg\": {svg}}}\n", result.trim_end()))
+}
+
+/// The preset vehicle `name`, or the error saying that the explorer takes preset names only: a
+/// page on this machine may send any text, and the explorer reads no file it is named.
+fn preset(name: &str) -> Result<vdyn::Vehicle, String> {
+    match vdyn::vehicle::PRESETS.iter().any(|p| p.name == name) {
+        true => vdyn::Vehicle::preset(name).map_err(|e| format!("vehicle: {e}")),
+        false => Err(format!(
+            "vehicle: `{}` is not a preset; the explorer takes preset names only ({}); vehicle \
+             files go to the command itself",
+            name.escape_debug(),
+            vdyn::vehicle::PRESETS.iter().map(|p| p.name).collect::<Vec<_>>().join(", ")
+        )),
+    }
 }
 
 /// Parses `words` as the options of command `name` and evaluates it into memory.
@@ -318,7 +370,7 @@ mod tests {
         };
         assert!(get("/").starts_with("HTTP/1.1 200 OK\r\n") && get("/").ends_with("PAGE"));
         assert!(get("/nope").starts_with("HTTP/1.1 404 "));
-        assert!(get("/api/simulate").starts_with("HTTP/1.1 404 "));
+        assert!(get("/api/simulate?maneuver=nope").starts_with("HTTP/1.1 400 "));
         assert!(get("/api/wheel?mass=-1kg&radius=0.3m").starts_with("HTTP/1.1 400 "));
         let ok = get("/api/wheel?mass=10kg&radius=0.3m");
         assert!(ok.starts_with("HTTP/1.1 200 OK\r\n"), "{ok}");
