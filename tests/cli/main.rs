@@ -8,6 +8,7 @@ mod util;
 mod viz_support;
 
 mod browser;
+mod cdp;
 mod diagram;
 mod edge;
 mod explore;
