@@ -147,7 +147,17 @@ fn page() -> String {
             .filter_map(|k| all.get(*k).filter(|v| v.is_number()).map(|v| ((*k).to_string(), v.clone())));
         values.insert((*name).to_string(), serde_json::Value::Object(kept.collect()));
     }
-    let models: Vec<&str> = vdyn::models::ModelKind::ALL.iter().map(|k| k.name()).collect();
+    // The models a maneuver or the driver can steer and drive (not pm's or rigid6's raw inputs).
+    use vdyn::models::InputRole;
+    let models: Vec<&str> = vdyn::models::ModelKind::ALL
+        .iter()
+        .filter(|k| {
+            k.info().input_roles.iter().all(|r| {
+                matches!(r, InputRole::SteerRate | InputRole::SteerAngle | InputRole::LongitudinalAccel)
+            })
+        })
+        .map(|k| k.name())
+        .collect();
     let maneuvers: Vec<serde_json::Value> = simulate::MANEUVERS
         .iter()
         .map(|m| {
@@ -170,7 +180,11 @@ fn serve(mut stream: TcpStream, page: &str) {
     let _ = stream.set_write_timeout(Some(IO_LIMIT));
     let answer = match http::read_head(&mut stream) {
         Ok(head) => match http::parse_head(&head) {
-            Ok(request) => answer(&request, page),
+            // A defect that panics answers this request with 500; the server goes on serving.
+            Ok(request) => std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| answer(&request, page)))
+                .unwrap_or_else(|_| {
+                    error(500, "vdyn explore failed on this request: a defect in vdyn, please report it")
+                }),
             Err(why) => error(400, &why),
         },
         Err(http::ReadError::TooLarge) => {
@@ -377,5 +391,10 @@ mod tests {
         let post = http::parse_head(b"POST / HTTP/1.1\r\n\r\n").unwrap();
         assert!(String::from_utf8(answer(&post, "")).unwrap().starts_with("HTTP/1.1 405 "));
         assert!(page().contains("\"bmw-320i\""));
+        // The simulation panel offers the models a maneuver can drive, and every maneuver.
+        assert!(page().contains(r#"const MODELS = ["ks","kst","st","stn","std","mb"];"#), "{}", page());
+        for m in simulate::MANEUVERS {
+            assert!(page().contains(&format!("\"name\":\"{}\"", m.name)), "{}", m.name);
+        }
     }
 }
