@@ -12,6 +12,8 @@ use std::path::PathBuf;
 
 fn main() {
     println!("cargo::rustc-check-cfg=cfg(vdyn_chromium)");
+    // `cfg(fuzzing)`, set by cargo-fuzz, in the explorer's request parser that the fuzz crate includes.
+    println!("cargo::rustc-check-cfg=cfg(fuzzing)");
     println!("cargo::rerun-if-changed=build.rs");
     for var in ["VDYN_CHROMIUM", "PATH", "CI"] {
         println!("cargo::rerun-if-env-changed={var}");

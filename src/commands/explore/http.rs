@@ -1,5 +1,8 @@
 //! The HTTP/1.1 that `vdyn explore` speaks: one GET request per connection, its head read up to a
 //! size limit and parsed strictly; the answer is sent with `Connection: close`.
+//!
+//! Self-contained (std only), so that the fuzz target `http_request` includes this file as it is
+//! and checks `check_invariants` on any bytes; the unit tests replay its corpus on stable.
 
 use std::io::Read;
 
@@ -145,6 +148,46 @@ pub fn percent_decode(text: &str, plus_is_space: bool) -> Result<String, String>
     String::from_utf8(out).map_err(|_| format!("`{}` does not decode to UTF-8", text.escape_debug()))
 }
 
+/// What must hold for any bytes a connection sends: reading and parsing end without a panic; the
+/// head read is the start of the bytes, ends at their first blank line and is within
+/// [`MAX_HEAD`], whether the bytes arrive at once or in pieces; a parsed request has an
+/// upper-case method and a path starting with `/`. Panics when one of these fails.
+#[cfg(any(test, fuzzing))]
+pub fn check_invariants(data: &[u8]) {
+    /// A stream that hands out `data` `piece` bytes at a time.
+    struct Pieces<'a> {
+        data: &'a [u8],
+        piece: usize,
+    }
+    impl Read for Pieces<'_> {
+        fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+            let n = self.piece.min(buf.len()).min(self.data.len());
+            buf[..n].copy_from_slice(&self.data[..n]);
+            self.data = &self.data[n..];
+            Ok(n)
+        }
+    }
+    let whole = read_head(&mut Pieces { data, piece: usize::MAX });
+    let piece = 1 + data.first().map_or(0, |b| usize::from(*b % 7));
+    assert_eq!(read_head(&mut Pieces { data, piece }), whole, "read in pieces of {piece}");
+    if let Ok(head) = &whole {
+        assert!(data.starts_with(head) && head.len() <= MAX_HEAD);
+        assert_eq!(find_end(head), Some(head.len()), "the head ends at the first blank line");
+    }
+    if let Ok(request) = parse_head(whole.as_deref().unwrap_or(data)) {
+        assert!(request.path.starts_with('/'), "{request:?}");
+        assert!(!request.method.is_empty() && request.method.bytes().all(|b| b.is_ascii_uppercase()));
+    }
+    if let Ok(text) = std::str::from_utf8(data) {
+        for plus_is_space in [false, true] {
+            if let Ok(decoded) = percent_decode(text, plus_is_space) {
+                assert!(decoded.len() <= text.len());
+            }
+        }
+        let _ = parse_query(text);
+    }
+}
+
 /// The reason phrase of a status code the server sends.
 fn reason(status: u16) -> &'static str {
     match status {
@@ -240,6 +283,18 @@ mod tests {
         assert_eq!(read_head(&mut cut), Err(ReadError::Incomplete));
         let long = format!("GET /{} HTTP/1.1\r\n\r\n", "a".repeat(MAX_HEAD));
         assert_eq!(read_head(&mut long.as_bytes()), Err(ReadError::TooLarge));
+    }
+
+    #[test]
+    fn explore_request_fuzz_corpus_keeps_the_invariants() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/corpus/http_request");
+        let mut seen = 0;
+        for entry in std::fs::read_dir(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display())) {
+            let path = entry.unwrap().path();
+            check_invariants(&std::fs::read(&path).unwrap());
+            seen += 1;
+        }
+        assert!(seen >= 8, "the corpus of the http_request fuzz target is missing ({seen} files)");
     }
 
     #[test]

@@ -1,5 +1,7 @@
 //! Replays the recorded fuzz corpora (`fuzz/corpus/`) through the parsers on stable Rust, so that
 //! every input the fuzzers kept is checked by `cargo test` too: a finite value or an error, no panic.
+//! (The corpus of `http_request`, the explorer's request parser in the command-line tool, is
+//! replayed by a unit test beside that parser, `src/commands/explore/http.rs`.)
 
 #![allow(clippy::unwrap_used, clippy::expect_used, reason = "tests fail loudly on broken fixtures")]
 
