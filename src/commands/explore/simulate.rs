@@ -103,7 +103,10 @@ pub fn simulate(query: &[(String, String)]) -> Result<String, String> {
         )
     })?;
     let mut parameters = Vec::new();
-    for (key, text) in query {
+    for (i, (key, text)) in query.iter().enumerate() {
+        if query[..i].iter().any(|(k, _)| k == key) {
+            return Err(format!("`{}` is given more than once", key.escape_debug()));
+        }
         if let Some(path) = key.strip_prefix("vehicle.") {
             parameters.push((path, text.as_str()));
         } else if !KEYS.contains(&key.as_str()) && maneuver.size.is_none_or(|(k, _, _)| k != key) {
@@ -130,9 +133,12 @@ pub fn simulate(query: &[(String, String)]) -> Result<String, String> {
     let preset = value("vehicle").unwrap_or("bmw-320i");
     let mut vehicle = super::preset(preset)?;
     for (path, text) in &parameters {
-        vehicle = vehicle
-            .with_parameter_text(path, text, &edge.ctx)
-            .map_err(|e| format!("vehicle.{path}: {}", e.to_string().replace('\n', " ")))?;
+        vehicle = vehicle.with_parameter_text(path, text, &edge.ctx).map_err(|e| {
+            // Named by the query's key; the library's own naming of it left out where it leads.
+            let message = e.to_string().replace('\n', " ");
+            let named = format!("vehicle `{}`, parameter `{path}`: ", vehicle.name);
+            format!("vehicle.{path}: {}", message.strip_prefix(&named).unwrap_or(&message))
+        })?;
     }
     let model = value("model").unwrap_or("st");
     let kind = ModelKind::from_name(model).map_err(|e| format!("model: {e}"))?;
@@ -303,7 +309,11 @@ mod tests {
         let e = simulate(&q(&[("maneuver", "lane-change"), ("steer", "2deg")])).unwrap_err();
         assert!(e.contains("`steer` is not an input of the lane-change simulation"), "{e}");
         let e = simulate(&q(&[("vehicle.mas", "1500kg")])).unwrap_err();
-        assert!(e.starts_with("vehicle.mas: ") && e.contains("mass"), "{e}");
+        assert!(e.starts_with("vehicle.mas: no parameter `mas`") && e.contains("`mass`"), "{e}");
+        let e = simulate(&q(&[("vehicle.mass", "")])).unwrap_err();
+        assert!(e.starts_with("vehicle.mass: empty value, expected a mass"), "{e}");
+        let e = simulate(&q(&[("speed", "10m/s"), ("speed", "20m/s")])).unwrap_err();
+        assert_eq!(e, "`speed` is given more than once");
         let e = simulate(&q(&[("vehicle", "/etc/passwd")])).unwrap_err();
         assert!(e.starts_with("vehicle: `/etc/passwd` is not a preset"), "{e}");
     }
