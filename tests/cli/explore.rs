@@ -502,6 +502,11 @@ fn explore_in_a_browser_follows_its_sliders_and_shows_errors() {
         assert_ne!(before["texts"], after["texts"], "{panel}: the diagram did not change");
         assert_ne!(before["rows"], after["rows"], "{panel}: the numbers did not change");
         assert_eq!(after["error"], "");
+        if panel == "wheel" {
+            // And the physics: on the level (incline 0) the ground carries the weight, N = m g.
+            let normal = after["rows"]["normal_n"].as_f64().unwrap();
+            assert!((normal - 25.0 * 9.81).abs() < 1e-9, "N = {normal}");
+        }
     }
     // A bad value: the command's own one-line error, in the page; the panel recovers.
     set_input(&mut b, "wheel", "mass", "number", "-3");
