@@ -579,7 +579,11 @@ fn explore_in_a_browser_resimulates_and_replays_the_run() {
         // The player is fed with this run: its samples, and its last pose the run's last row.
         let player = b.wait_for(
             "(f => { const d = f && f.contentDocument; if (!d || d.documentElement.dataset.status !== 'ready') return null;
-               const data = JSON.parse(d.getElementById('run-data').textContent);
+               // The frame's document is the page just given (not the one before it, still shown
+               // until the new one is parsed).
+               const embedded = d.getElementById('run-data').textContent;
+               if (!f.srcdoc.includes(embedded)) return null;
+               const data = JSON.parse(embedded);
                return { title: d.title, samples: data.samples, x: data.x[data.x.length - 1],
                         y: data.y[data.y.length - 1], yaw: data.yaw[data.yaw.length - 1],
                         errors: d.documentElement.dataset.errors || null }; })
