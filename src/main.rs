@@ -88,6 +88,9 @@ enum Command {
     /// Serve the interactive explorer (the analyses as panels of sliders) on a loopback port.
     #[command(long_about = commands::explore::LONG_ABOUT)]
     Explore(commands::explore::ExploreArgs),
+    /// Export a vehicle model as an FMI 2.0 Functional Mock-up Unit (Co-Simulation, Model Exchange).
+    #[command(long_about = commands::fmu::LONG_ABOUT)]
+    Fmu(commands::fmu::FmuArgs),
     /// A tire alone: forces and moments, slip sweeps, curves as SVG/PNG; `check` against a vehicle.
     #[command(long_about = commands::tire::LONG_ABOUT)]
     Tire(Box<commands::tire::TireArgs>),
@@ -118,6 +121,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Derivative(a) => commands::derivative::run(&a, &a.gravity.edge()),
         Command::Tire(a) => commands::tire::run(&a),
         Command::Explore(a) => commands::explore::run(&a),
+        Command::Fmu(a) => commands::fmu::run(&a),
     }
 }
 

@@ -7,6 +7,7 @@ pub mod derivative;
 pub mod diagram;
 pub mod examples;
 pub mod explore;
+pub mod fmu;
 pub mod friction;
 pub mod kinematics;
 pub mod limits;

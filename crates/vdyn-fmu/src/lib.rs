@@ -1,0 +1,145 @@
+//! vdyn's vehicle models as FMI 2.0 Functional Mock-up Units (Model Exchange and
+//! Co-Simulation).
+//!
+//! One shared library serves every model and vehicle: the FMU carries its choice in
+//! `resources/` ([`layout::CONFIG_FILE`]: the model, the low-speed formulation, the arithmetic
+//! and the Co-Simulation integrator; [`layout::VEHICLE_FILE`]: the vehicle), and exposes the
+//! vehicle's numbers as parameters that a host may set before initialisation
+//! ([`params`]). The layers:
+//!
+//! - [`instance`]: the safe core, an FMU instance (model, parameters, state, inputs, time,
+//!   integrator) with the operations of FMI 2.0;
+//! - `ffi`: the `fmi2*` C entry points, the workspace's only `unsafe` code, a thin shell that
+//!   catches every panic;
+//! - [`description`]: modelDescription.xml; [`archive`]: the ZIP container; [`build`]: the
+//!   whole `.fmu`, as `vdyn fmu export` writes it.
+//!
+//! Conventions are the models' (see [`vdyn::models`]): SI units, CommonRoad's earth axes for
+//! the CommonRoad family (x east, y north, yaw counter-clockwise, steering positive left).
+
+pub mod archive;
+pub mod description;
+pub mod ffi;
+pub mod instance;
+pub mod layout;
+pub mod params;
+pub mod units;
+
+use description::{Header, Interfaces};
+use layout::{Config, Layout, MODEL_IDENTIFIER};
+
+/// The platform folder of FMI 2.0's 64-bit Linux binaries.
+pub const PLATFORM: &str = "linux64";
+
+/// The shared library's file name as cargo builds it on this platform (`libvdyn_fmu.so`).
+pub const LIBRARY_FILE: &str = "libvdyn_fmu.so";
+
+/// Everything an FMU is made of, before it is zipped.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fmu {
+    /// modelDescription.xml.
+    pub model_description: String,
+    /// The files of the archive, modelDescription.xml first.
+    pub entries: Vec<archive::Entry>,
+}
+
+/// The FMU of the configured model on `vehicle` with `library` (the bytes of
+/// [`LIBRARY_FILE`]) as `binaries/linux64/vdyn_fmu.so`.
+///
+/// # Errors
+///
+/// An invalid configuration, a model that cannot be built on the vehicle (the missing
+/// parameter named), a vehicle that does not survive the trip through `resources/vehicle.toml`
+/// (tire property files), or a parameter without a unit.
+pub fn build(
+    config: &Config,
+    vehicle: &vdyn::Vehicle,
+    interfaces: Interfaces,
+    library: Vec<u8>,
+) -> Result<Fmu, String> {
+    let checked = config.check()?;
+    let text = vehicle.to_toml();
+    let back = vdyn::Vehicle::from_toml(&text, layout::VEHICLE_FILE, &vdyn::UnitContext::default())
+        .map_err(|e| format!("vehicle `{}` cannot be written into the FMU: {e}", vehicle.name))?;
+    if &back != vehicle {
+        return Err(format!(
+            "vehicle `{}` cannot be written into the FMU: its `[tires]` read property files, which an FMU does not carry yet",
+            vehicle.name
+        ));
+    }
+    // The instance the FMU will build, built here once, so that an FMU that cannot instantiate
+    // is never written.
+    let instance = instance::Instance::new(checked.clone(), back, instance::Interface::CoSimulation)?;
+    let layout: &Layout = instance.layout();
+    let info = checked.kind.info();
+    let header = Header {
+        model_name: format!("vdyn {} on {}", info.name, vehicle.name),
+        description: format!(
+            "{} ({}), vehicle {}: {}",
+            info.title, info.source, vehicle.name, vehicle.description
+        ),
+        interfaces,
+        event_indicators: instance::Instance::event_indicator_count(checked.kind),
+        step_size: 0.001,
+        stop_time: 10.0,
+    };
+    let model_description = description::model_description(layout, &header)?;
+    let doc = documentation(config, vehicle, layout, interfaces);
+    let entries = vec![
+        archive::Entry { path: "modelDescription.xml".into(), data: model_description.clone().into_bytes() },
+        archive::Entry { path: format!("binaries/{PLATFORM}/{MODEL_IDENTIFIER}.so"), data: library },
+        archive::Entry {
+            path: format!("resources/{}", layout::CONFIG_FILE),
+            data: config.to_toml().into_bytes(),
+        },
+        archive::Entry { path: format!("resources/{}", layout::VEHICLE_FILE), data: text.into_bytes() },
+        archive::Entry { path: "documentation/index.html".into(), data: doc.into_bytes() },
+    ];
+    Ok(Fmu { model_description, entries })
+}
+
+/// documentation/index.html: what the FMU is, its solver, and its variables.
+fn documentation(
+    config: &Config,
+    vehicle: &vdyn::Vehicle,
+    layout: &Layout,
+    interfaces: Interfaces,
+) -> String {
+    use description::escape;
+    let mut rows = String::new();
+    for v in &layout.variables {
+        rows.push_str(&format!(
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            v.vr,
+            escape(&v.name),
+            escape(v.unit),
+            escape(&v.description)
+        ));
+    }
+    let offered = match (interfaces.model_exchange, interfaces.co_simulation) {
+        (true, true) => "Model Exchange and Co-Simulation",
+        (true, false) => "Model Exchange",
+        _ => "Co-Simulation",
+    };
+    let step = if config.max_step > 0.0 {
+        format!("equal steps of at most {} s within each communication step", config.max_step)
+    } else {
+        "one step per communication step".to_string()
+    };
+    format!(
+        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>vdyn {model} on {name}</title></head><body>\n\
+<h1>vdyn model <code>{model}</code> on vehicle <code>{name}</code></h1>\n\
+<p>FMI 2.0 {offered}. Co-Simulation integrates with vdyn's <code>{method}</code> ({step}; dopri5: rtol {rtol}, atol {atol}) \
+with the inputs held over each communication step. Low-speed formulation <code>{low}</code>, arithmetic <code>{arith}</code>.</p>\n\
+<p>Axes: CommonRoad's earth axes (x east, y north, yaw counter-clockwise, steering positive left); SI units. \
+The initial state is CommonRoad's core state, the parameters <code>init.*</code>; the vehicle's parameters may be set before initialisation.</p>\n\
+<table border=\"1\"><tr><th>value reference</th><th>name</th><th>unit</th><th>description</th></tr>\n{rows}</table>\n</body></html>\n",
+        model = escape(&config.model),
+        name = escape(&vehicle.name),
+        method = config.method.name(),
+        rtol = config.rtol,
+        atol = config.atol,
+        low = escape(&config.low_speed),
+        arith = escape(&config.arithmetic),
+    )
+}
