@@ -55,6 +55,9 @@
 //!
 //! # or raw inputs held constant:
 //! # inputs = [0.0, 0.0]
+//! # or raw inputs one row per integrator step (euler, rk4), row k held from k·step to (k+1)·step,
+//! # the zero-order hold of an FMI Co-Simulation master at its communication step:
+//! # held_inputs = [[0.0, 0.0], [0.01, 0.0], ...]
 //! ```
 
 use crate::Vehicle;
@@ -349,6 +352,10 @@ pub struct Scenario {
     pub initial: InitialSpec,
     /// Raw model inputs held constant.
     pub inputs: Option<Vec<f64>>,
+    /// Raw model inputs, one row per integrator step, row k held over step k (a zero-order
+    /// hold at the fixed step, as an FMI Co-Simulation master holds its inputs over each
+    /// communication step; see [`Control::Held`]).
+    pub held_inputs: Option<Vec<Vec<f64>>>,
     /// Open-loop steering.
     pub steering: Option<ManeuverSpec>,
     /// Open-loop longitudinal acceleration.
@@ -676,14 +683,23 @@ impl Scenario {
         let open = self.steering.is_some() || self.longitudinal.is_some();
         let closed = self.driver.is_some() || self.course.is_some();
         let raw = self.inputs.is_some();
-        if [open, closed, raw].iter().filter(|b| **b).count() > 1 {
+        let held = self.held_inputs.is_some();
+        if [open, closed, raw, held].iter().filter(|b| **b).count() > 1 {
             return Err(inv(
-                "inputs",
-                "give only one of: `inputs`, open-loop `[steering]`/`[longitudinal]`, or `[driver]` with `[course]`".to_string(),
+                if held { "held_inputs" } else { "inputs" },
+                "give only one of: `inputs`, `held_inputs`, open-loop `[steering]`/`[longitudinal]`, or `[driver]` with `[course]`".to_string(),
             ));
         }
         let control = if let Some(u) = &self.inputs {
             Control::Raw(u.clone())
+        } else if let Some(rows) = &self.held_inputs {
+            if method.fixed().is_none() {
+                return Err(inv(
+                    "held_inputs",
+                    "held inputs (one row per step) need `integrator.method` euler or rk4".to_string(),
+                ));
+            }
+            Control::Held(rows.clone())
         } else if closed {
             let (Some(dr), Some(c)) = (&self.driver, &self.course) else {
                 return Err(inv(
@@ -1026,6 +1042,22 @@ start = "0.5 s"
         let s = Scenario::from_toml(&bad, "keywords", &UnitContext::default()).unwrap().unlocated();
         let e = s.run_spec(&v, 0.0, "keywords").unwrap_err().to_string();
         assert!(e.starts_with("keywords: `steering.amplitude`"), "{e}");
+    }
+
+    #[test]
+    fn held_inputs_are_one_row_per_fixed_step_and_exclusive() {
+        let v = Vehicle::preset("bmw-320i").unwrap();
+        let base = "vehicle = \"bmw-320i\"\nmodel = \"st\"\nduration = \"2 ms\"\nheld_inputs = [[0.1, 0], [0.2, 1]]\n";
+        let spec = |text: &str| {
+            let s = Scenario::from_toml(text, "h.toml", &UnitContext::default()).unwrap().unlocated();
+            s.run_spec(&v, 0.0, "h.toml")
+        };
+        let Control::Held(rows) = spec(base).unwrap().control else { panic!("not held") };
+        assert_eq!(rows, vec![vec![0.1, 0.0], vec![0.2, 1.0]]);
+        let e = spec(&format!("{base}[integrator]\nmethod = \"dopri5\"\n")).unwrap_err().to_string();
+        assert!(e.contains("`held_inputs`") && e.contains("euler or rk4"), "{e}");
+        let e = spec(&format!("{base}inputs = [0, 0]\n")).unwrap_err().to_string();
+        assert!(e.contains("`held_inputs`") && e.contains("give only one of"), "{e}");
     }
 
     #[test]

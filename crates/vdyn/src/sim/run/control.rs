@@ -38,6 +38,19 @@ pub(super) struct Inputs<'a> {
     pub(super) control: &'a Control,
     pub(super) roles: Vec<Role>,
     pub(super) hint: std::cell::Cell<usize>,
+    /// The fixed step [s], for the row of [`Control::Held`] at a time.
+    pub(super) step: f64,
+}
+
+/// Row `k` of held inputs as the model's input vector.
+pub(super) fn held_row<M: VehicleModel>(rows: &[Vec<f64>], k: usize) -> M::Input {
+    let mut u = M::Input::zeros();
+    if let Some(row) = rows.get(k.min(rows.len().saturating_sub(1))) {
+        for (ui, vi) in u.as_mut().iter_mut().zip(row) {
+            *ui = *vi;
+        }
+    }
+    u
 }
 
 impl Inputs<'_> {
@@ -64,6 +77,9 @@ impl Inputs<'_> {
                 }
                 return u;
             }
+            // The row of the step that starts at t (recording and the stability check; the
+            // steps themselves hold their row, see `stepping::plain_fixed_steps`).
+            Control::Held(rows) => return held_row::<M>(rows, (t / self.step).round().max(0.0) as usize),
             Control::OpenLoop { steer, accel } => {
                 let (s, sd) = match steer {
                     Some(sig) => {

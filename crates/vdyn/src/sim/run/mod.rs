@@ -71,7 +71,7 @@ pub use summary::{StopReason, Summary, UnknownStopReason, Warning};
 use control::{Inputs, roles};
 use errors::non_finite;
 use recording::{Layout, row};
-use stepping::{HeldRhs, ModelRhs, Outputs, Watch, min_load, plain_fixed_steps, run_stepper};
+use stepping::{HeldRhs, ModelRhs, Outputs, RowRhs, Watch, min_load, plain_fixed_steps, run_stepper};
 use summary::Tally;
 
 use crate::integrate::{Dopri5, Dopri5Settings, FixedGrid, FixedStepper, IntegrateError};
@@ -175,13 +175,46 @@ pub fn simulate<M: WheelLoads>(
             }
             Vec::new()
         }
+        Control::Held(rows) => {
+            let hold = |message: String| SimError::Control { model: info.name, message };
+            let Some(_) = s.method.fixed() else {
+                return Err(hold(
+                    "held inputs (one row per step) need a fixed-step method (euler or rk4)".into(),
+                ));
+            };
+            if spec.stop.speed_zero || spec.stop.wheel_lift || spec.stop.cone_hit {
+                return Err(hold(
+                    "held inputs (one row per step) cannot be combined with stop events".into(),
+                ));
+            }
+            let n = FixedGrid::new(0.0, spec.duration, s.step).n;
+            if rows.len() < n {
+                return Err(hold(format!(
+                    "held inputs: {} rows for a run of {n} steps of {} s (one row per step is needed)",
+                    rows.len(),
+                    s.step
+                )));
+            }
+            if let Some((k, row)) = rows.iter().enumerate().find(|(_, r)| r.len() != M::Input::LEN) {
+                return Err(hold(format!(
+                    "held inputs: row {k} has {} values, expected {} ({})",
+                    row.len(),
+                    M::Input::LEN,
+                    info.inputs.iter().map(|s| s.name).collect::<Vec<_>>().join(", ")
+                )));
+            }
+            if let Some(k) = rows.iter().position(|r| r.iter().any(|v| !v.is_finite())) {
+                return Err(hold(format!("held inputs: row {k} has a value that is not finite")));
+            }
+            Vec::new()
+        }
         _ => roles(model)?,
     };
     let mut course = match &spec.control {
         Control::Driver { course, .. } => Some((**course).clone()),
         _ => None,
     };
-    let inputs = Inputs { control: &spec.control, roles, hint: std::cell::Cell::new(0) };
+    let inputs = Inputs { control: &spec.control, roles, hint: std::cell::Cell::new(0), step: s.step };
     let u0 = inputs.at(model, 0.0, &x0);
     let held = matches!(spec.control, Control::Raw(_)).then_some(u0);
     // A fixed step beyond the linear stability limit of a decaying mode at the initial state:
@@ -227,12 +260,21 @@ pub fn simulate<M: WheelLoads>(
             // Without stop events or cones: the plain loop, state in registers.
             Some(fixed) if !(spec.stop.speed_zero || spec.stop.wheel_lift || has_cones) => {
                 let grid = FixedGrid::new(0.0, t_end, s.step);
-                let done = match held {
-                    Some(input) => {
+                let done = match (held, &spec.control) {
+                    (Some(input), _) => {
                         let mut f = HeldRhs { model, input };
-                        plain_fixed_steps(&mut f, x0, grid, fixed, s.record_every, min_load, rec)
+                        plain_fixed_steps(&mut f, x0, grid, fixed, s.record_every, min_load, rec, |_| {})
                     }
-                    None => plain_fixed_steps(&mut f, x0, grid, fixed, s.record_every, min_load, rec),
+                    // Row k held over step k: the row changes between steps, never within one.
+                    (None, Control::Held(rows)) => {
+                        let input = std::cell::Cell::new(control::held_row::<M>(rows, 0));
+                        let mut f = RowRhs { model, input: &input };
+                        let next = |k: usize| input.set(control::held_row::<M>(rows, k));
+                        plain_fixed_steps(&mut f, x0, grid, fixed, s.record_every, min_load, rec, next)
+                    }
+                    (None, _) => {
+                        plain_fixed_steps(&mut f, x0, grid, fixed, s.record_every, min_load, rec, |_| {})
+                    }
                 };
                 match done {
                     Ok(n) => steps = n,

@@ -83,6 +83,12 @@ pub struct StopEvents {
 pub enum Control {
     /// The model's raw input vector, held constant.
     Raw(Vec<f64>),
+    /// The model's raw input vectors, one per step of a fixed-step run: row k is held over
+    /// step k, from t_k to t_(k+1) (a zero-order hold at the integrator step, as an FMI
+    /// Co-Simulation master holds its inputs over each communication step). Needs a fixed-step
+    /// method (Euler, RK4), no stop events, and at least as many rows as steps; rows beyond the
+    /// last step are not used.
+    Held(Vec<Vec<f64>>),
     /// Open-loop signals: road-wheel steering angle [rad] and longitudinal acceleration [m/s²].
     OpenLoop {
         /// Road-wheel angle signal; `None` keeps the initial angle.

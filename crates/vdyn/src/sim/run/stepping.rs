@@ -42,6 +42,20 @@ impl<M: VehicleModel> RightHandSide<M::State> for HeldRhs<'_, M> {
     }
 }
 
+/// A model under held inputs that change from step to step ([`super::Control::Held`]): the
+/// current step's row, set between steps by the loop.
+pub(super) struct RowRhs<'a, M: VehicleModel> {
+    pub(super) model: &'a M,
+    pub(super) input: &'a std::cell::Cell<M::Input>,
+}
+
+impl<M: VehicleModel> RightHandSide<M::State> for RowRhs<'_, M> {
+    #[inline(always)]
+    fn eval(&mut self, _t: f64, x: &M::State) -> M::State {
+        self.model.derivative(x, &self.input.get())
+    }
+}
+
 /// Where a plain fixed-step run met a non-finite state: the step (t₀, x₀) → (t₁, x₁), the
 /// number of finite steps before it, and the first time a normal load reached zero.
 pub(super) struct Fault<S> {
@@ -57,8 +71,10 @@ pub(super) struct Fault<S> {
 /// that the state lives in registers (the [`Stepper`](crate::integrate::Stepper) loop keeps the
 /// previous step and both end slopes for event location): [`FixedGrid::run`] with a finiteness
 /// check and the wheel-lift watch after every step; `record` sees every `record_every`-th state
-/// and the last. Returns the number of steps.
+/// and the last; `next_step(i)` runs before step `i` > 0 (held inputs change there). Returns the
+/// number of steps.
 #[inline(never)]
+#[allow(clippy::too_many_arguments)]
 pub(super) fn plain_fixed_steps<S: StateVector>(
     f: &mut impl RightHandSide<S>,
     x0: S,
@@ -67,6 +83,7 @@ pub(super) fn plain_fixed_steps<S: StateVector>(
     record_every: usize,
     min_load: impl Fn(&S) -> f64,
     mut record: impl FnMut(f64, &S),
+    mut next_step: impl FnMut(usize),
 ) -> Result<usize, Box<Fault<S>>> {
     let mut lift_time = None;
     let mut record_countdown = record_every;
@@ -82,6 +99,7 @@ pub(super) fn plain_fixed_steps<S: StateVector>(
             record(t1, x1);
             record_countdown = record_every;
         }
+        next_step(i + 1);
         ControlFlow::Continue(())
     });
     done.map(|(_, n)| n)

@@ -399,3 +399,48 @@ fn the_summary_tallied_while_recording_is_the_summary_of_the_rows() {
     assert_eq!(d.partial.summary.end_time_s, last[0]);
     assert_eq!(d.partial.summary.final_speed_mps, last[d.partial.column("speed").unwrap()]);
 }
+
+#[test]
+fn held_inputs_change_between_steps_never_within_one() {
+    // δ' = u₀ and v' = u₁ with each row held over its step: steer and speed are the exact sums
+    // Σ u h (RK4 integrates a constant rate exactly), which a row that changed within a step (at
+    // RK4's stage t + h) would miss by u's jump times h/6 at every switch.
+    let h = 0.001;
+    let n = 500;
+    let rows: Vec<Vec<f64>> =
+        (0..n).map(|k| vec![if k % 7 < 3 { 0.2 } else { -0.1 }, if k < 250 { 1.0 } else { -0.5 }]).collect();
+    let mut s = spec(Control::Held(rows.clone()), n as f64 * h, Method::Rk4);
+    s.solver.record_every = 1;
+    let run = simulate(&M, [0.0, 0.0, 0.0, 10.0, 0.0], &s, 9.81).unwrap();
+    assert_eq!(run.rows.len(), n + 1);
+    let (mut steer, mut v) = (0.0, 10.0);
+    let (us, ua) = (run.column("u_steer_rate").unwrap(), run.column("u_accel").unwrap());
+    for (k, row) in rows.iter().enumerate() {
+        // The row recorded at t_k is the one held from t_k.
+        assert_eq!((run.rows[k][us], run.rows[k][ua]), (row[0], row[1]), "row {k}");
+        steer += row[0] * h;
+        v += row[1] * h;
+        assert!((run.rows[k + 1][3] - steer).abs() < 1e-13, "steer at step {k}");
+        assert!((run.rows[k + 1][4] - v).abs() < 1e-12, "speed at step {k}");
+    }
+    // Rows that are all the same are the constant raw input, bit for bit.
+    let same = spec(Control::Held(vec![vec![0.01, 0.5]; 2000]), 1.0, Method::Rk4);
+    let raw = spec(Control::Raw(vec![0.01, 0.5]), 1.0, Method::Rk4);
+    let x0 = [0.0, 0.0, 0.0, 5.0, 0.0];
+    assert_eq!(simulate(&M, x0, &same, 9.81).unwrap().rows, simulate(&M, x0, &raw, 9.81).unwrap().rows);
+}
+
+#[test]
+fn held_inputs_need_a_fixed_step_and_a_row_per_step() {
+    let x0 = [0.0, 0.0, 0.0, 5.0, 0.0];
+    let err = |s: RunSpec| simulate(&M, x0, &s, 9.81).unwrap_err().to_string();
+    let e = err(spec(Control::Held(vec![vec![0.0, 0.0]; 2000]), 1.0, Method::Dopri5));
+    assert!(e.contains("fixed-step method"), "{e}");
+    let e = err(spec(Control::Held(vec![vec![0.0, 0.0]; 999]), 1.0, Method::Rk4));
+    assert!(e.contains("999 rows for a run of 1000 steps"), "{e}");
+    let e = err(spec(Control::Held(vec![vec![0.0]; 1000]), 1.0, Method::Euler));
+    assert!(e.contains("row 0 has 1 values, expected 2 (steer_rate, accel)"), "{e}");
+    let mut s = spec(Control::Held(vec![vec![0.0, 0.0]; 1000]), 1.0, Method::Rk4);
+    s.stop.speed_zero = true;
+    assert!(err(s).contains("stop events"));
+}
