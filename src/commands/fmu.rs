@@ -35,9 +35,10 @@ Exchange gives the states and derivatives to the host's solver, and the models' 
 indicators. Only FMI 2.0 is built: --fmi 3 is an error.
 
 The shared library is built by the workspace: `cargo build --release -p vdyn-cli -p vdyn-fmu` \
-puts libvdyn_fmu.so beside target/release/vdyn, where this command looks first; `cargo install` \
-installs only the binary, so copy libvdyn_fmu.so beside it, or name it with --library or the \
-environment variable VDYN_FMU_LIBRARY.";
+puts libvdyn_fmu.so beside target/release/vdyn. This command takes the library named by \
+--library, else by the environment variable VDYN_FMU_LIBRARY, else the libvdyn_fmu.so beside \
+the vdyn executable; `cargo install` installs only the binary, so copy libvdyn_fmu.so beside it \
+or name it. A library built from other sources than this vdyn is refused.";
 
 /// Arguments of `vdyn fmu`.
 #[derive(Debug, Args)]
@@ -110,8 +111,8 @@ struct ExportArgs {
     /// Arithmetic of st and mb: fast or parity.
     #[arg(long, default_value = "fast")]
     arithmetic: String,
-    /// The FMU shared library (libvdyn_fmu.so) to package; default: beside the vdyn executable,
-    /// else the file VDYN_FMU_LIBRARY names.
+    /// The FMU shared library (libvdyn_fmu.so) to package; default: the file VDYN_FMU_LIBRARY
+    /// names, else the one beside the vdyn executable.
     #[arg(long)]
     library: Option<PathBuf>,
 }
@@ -123,7 +124,7 @@ pub fn run(a: &FmuArgs) -> Result<()> {
     }
 }
 
-/// Where the library is: `--library`, else beside the executable, else `VDYN_FMU_LIBRARY`.
+/// Where the library is: `--library`, else `VDYN_FMU_LIBRARY`, else beside the executable.
 fn find_library(given: Option<&Path>) -> Result<PathBuf> {
     if let Some(p) = given {
         if !p.is_file() {
@@ -134,13 +135,6 @@ fn find_library(given: Option<&Path>) -> Result<PathBuf> {
             );
         }
         return Ok(p.to_path_buf());
-    }
-    let beside =
-        std::env::current_exe().ok().and_then(|exe| exe.parent().map(|d| d.join(vdyn_fmu::LIBRARY_FILE)));
-    if let Some(p) = &beside
-        && p.is_file()
-    {
-        return Ok(p.clone());
     }
     if let Some(p) = std::env::var_os(LIBRARY_ENV) {
         let p = PathBuf::from(p);
@@ -153,8 +147,15 @@ fn find_library(given: Option<&Path>) -> Result<PathBuf> {
         }
         return Ok(p);
     }
+    let beside =
+        std::env::current_exe().ok().and_then(|exe| exe.parent().map(|d| d.join(vdyn_fmu::LIBRARY_FILE)));
+    if let Some(p) = &beside
+        && p.is_file()
+    {
+        return Ok(p.clone());
+    }
     bail!(
-        "cannot find the FMU library {}: not beside the vdyn executable ({}) and {LIBRARY_ENV} is not set; build it with `cargo build --release -p vdyn-fmu` (it lands beside target/release/vdyn), or name it with --library",
+        "cannot find the FMU library {}: not beside the vdyn executable ({}) and {LIBRARY_ENV} is not set; build it with `cargo build --release -p vdyn-cli -p vdyn-fmu` (it lands beside target/release/vdyn), or name it with --library",
         vdyn_fmu::LIBRARY_FILE,
         beside.map_or_else(|| "unknown".to_string(), |p| p.display().to_string())
     )

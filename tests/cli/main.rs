@@ -11,6 +11,7 @@ mod browser;
 mod diagram;
 mod edge;
 mod explore;
+mod fmu;
 mod foundation;
 mod kinematics;
 mod models;

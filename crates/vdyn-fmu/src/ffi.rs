@@ -222,6 +222,12 @@ fn instantiate(resources: &str, interface: Interface) -> Result<Instance, String
     Instance::new(checked, vehicle, interface)
 }
 
+/// The build mark ([`crate::BUILD_MARK`]), an exported symbol so that the linker keeps it in
+/// the shared library, where `vdyn fmu export` looks for it.
+#[used]
+#[unsafe(no_mangle)]
+pub static VDYN_FMU_BUILD_MARK: [u8; 24] = crate::BUILD_MARK;
+
 /// `fmi2GetTypesPlatform`: `"default"`.
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {

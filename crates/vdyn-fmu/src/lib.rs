@@ -28,6 +28,51 @@ pub mod units;
 use description::{Header, Interfaces};
 use layout::{Config, Layout, MODEL_IDENTIFIER};
 
+/// FNV-1a (64 bits) of `bytes`, in a const context.
+const fn fnv(mut h: u64, bytes: &[u8]) -> u64 {
+    let mut i = 0;
+    while i < bytes.len() {
+        h ^= bytes[i] as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01B3);
+        i += 1;
+    }
+    h
+}
+
+/// A digest of this crate's sources and version: the shared library and the `vdyn` binary
+/// that packages it agree on the variables only when they were built from the same sources.
+const BUILD_DIGEST: u64 = {
+    let mut h = 0xcbf2_9ce4_8422_2325;
+    h = fnv(h, env!("CARGO_PKG_VERSION").as_bytes());
+    h = fnv(h, include_bytes!("lib.rs"));
+    h = fnv(h, include_bytes!("layout.rs"));
+    h = fnv(h, include_bytes!("instance.rs"));
+    h = fnv(h, include_bytes!("params.rs"));
+    h = fnv(h, include_bytes!("units.rs"));
+    h = fnv(h, include_bytes!("description.rs"));
+    h = fnv(h, include_bytes!("ffi.rs"));
+    h
+};
+
+const MARK: &[u8; 16] = b"vdyn-fmu-build:\0";
+
+/// The bytes that mark a shared library built from these sources: `vdyn-fmu-build:`, a NUL
+/// and the 8 bytes of the digest (little-endian). [`build`] refuses a library without them.
+pub const BUILD_MARK: [u8; 24] = {
+    let mut out = [0u8; 24];
+    let d = BUILD_DIGEST.to_le_bytes();
+    let mut i = 0;
+    while i < 16 {
+        out[i] = MARK[i];
+        i += 1;
+    }
+    while i < 24 {
+        out[i] = d[i - 16];
+        i += 1;
+    }
+    out
+};
+
 /// The platform folder of FMI 2.0's 64-bit Linux binaries.
 pub const PLATFORM: &str = "linux64";
 
@@ -58,6 +103,12 @@ pub fn build(
     library: Vec<u8>,
 ) -> Result<Fmu, String> {
     let checked = config.check()?;
+    if !library.windows(BUILD_MARK.len()).any(|w| w == BUILD_MARK) {
+        return Err(
+            "the FMU library is not the one built with this vdyn (another version, or older sources): rebuild both with `cargo build -p vdyn-cli -p vdyn-fmu` (with --release for target/release)"
+                .to_string(),
+        );
+    }
     let text = vehicle.to_toml();
     let back = vdyn::Vehicle::from_toml(&text, layout::VEHICLE_FILE, &vdyn::UnitContext::default())
         .map_err(|e| format!("vehicle `{}` cannot be written into the FMU: {e}", vehicle.name))?;
@@ -142,4 +193,56 @@ The initial state is CommonRoad's core state, the parameters <code>init.*</code>
         low = escape(&config.low_speed),
         arith = escape(&config.arithmetic),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn library() -> Vec<u8> {
+        let mut bytes = b"\x7fELF stand-in".to_vec();
+        bytes.extend_from_slice(&BUILD_MARK);
+        bytes
+    }
+
+    #[test]
+    fn an_fmu_has_the_standard_layout_and_its_resources_rebuild_the_instance() {
+        let both = Interfaces { model_exchange: true, co_simulation: true };
+        let vehicle = vdyn::Vehicle::preset("bmw-320i").unwrap();
+        let fmu = build(&Config::new("mb"), &vehicle, both, library()).unwrap();
+        let paths: Vec<_> = fmu.entries.iter().map(|e| e.path.as_str()).collect();
+        assert_eq!(
+            paths,
+            [
+                "modelDescription.xml",
+                "binaries/linux64/vdyn_fmu.so",
+                "resources/vdyn-fmu.toml",
+                "resources/vehicle.toml",
+                "documentation/index.html"
+            ]
+        );
+        // What the shared library reads back is the configuration and vehicle given.
+        let text = |p: &str| {
+            String::from_utf8(fmu.entries.iter().find(|e| e.path == p).unwrap().data.clone()).unwrap()
+        };
+        assert_eq!(Config::from_toml(&text("resources/vdyn-fmu.toml")).unwrap().config, Config::new("mb"));
+        let back =
+            vdyn::Vehicle::from_toml(&text("resources/vehicle.toml"), "v", &vdyn::UnitContext::default())
+                .unwrap();
+        assert_eq!(back, vehicle);
+        assert!(fmu.model_description.contains("numberOfEventIndicators=\"7\""));
+    }
+
+    #[test]
+    fn what_cannot_become_an_fmu_is_refused_with_the_reason() {
+        let cs = Interfaces { model_exchange: false, co_simulation: true };
+        let bmw = vdyn::Vehicle::preset("bmw-320i").unwrap();
+        let e = build(&Config::new("st"), &bmw, cs, b"\x7fELF old".to_vec()).unwrap_err();
+        assert!(e.contains("not the one built with this vdyn"), "{e}");
+        let truck = vdyn::Vehicle::preset("semi-trailer-truck").unwrap();
+        let e = build(&Config::new("mb"), &truck, cs, library()).unwrap_err();
+        assert!(e.contains("semi-trailer-truck") && e.contains("`multibody`"), "{e}");
+        let e = build(&Config::new("bicycle"), &bmw, cs, library()).unwrap_err();
+        assert!(e.starts_with("`model`: unknown model `bicycle`"), "{e}");
+    }
 }
