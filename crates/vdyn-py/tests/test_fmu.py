@@ -231,3 +231,19 @@ def test_parameters_of_the_fmu_override_the_vehicle(fmus, run_cli, tmp_path):
     assert_close(result, run, STATES["st"], 1e-9)
     light = simulate_held(run_cli, tmp_path, "st", rows, 20.0, "rk4")
     assert abs(light["yaw_rate"][-1] - run["yaw_rate"][-1]) > 1e-4, "the mass changed the response"
+
+
+def test_the_readme_fmpy_example_runs_as_written(fmus, tmp_path, monkeypatch, capsys):
+    import re
+    import shutil
+
+    root = pathlib.Path(__file__).resolve().parents[3]
+    section = (root / "README.md").read_text().split("\n### FMUs", 1)[1].split("\n### ", 1)[0]
+    blocks = re.findall(r"```python\n(.*?)```", section, flags=re.S)
+    assert len(blocks) == 1 and "simulate_fmu(" in blocks[0]
+    assert "vdyn fmu export --model st --vehicle bmw-320i -o st.fmu" in section
+    shutil.copy(fmus["st"], tmp_path / "st.fmu")
+    monkeypatch.chdir(tmp_path)
+    exec(compile(blocks[0], "README.md fmpy example", "exec"), {"__name__": "__readme__"})
+    out = capsys.readouterr().out
+    assert re.fullmatch(r"yaw rate after 2 s: 0\.\d{4} rad/s\n", out), out
