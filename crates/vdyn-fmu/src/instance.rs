@@ -125,6 +125,9 @@ pub struct Instance {
     plant: Option<Box<dyn Plant>>,
     limits: InputLimits,
     x: Vec<f64>,
+    /// The state a step computes before it is accepted, and the derivatives read by value
+    /// reference: allocated once, so that `doStep` and `fmi2GetReal` allocate nothing.
+    scratch: Vec<f64>,
     u: Vec<f64>,
     t: f64,
     mode: Mode,
@@ -163,6 +166,7 @@ impl Instance {
             core: [0.0; 7],
             plant: None,
             x: vec![0.0; n.0],
+            scratch: vec![0.0; n.0],
             u: vec![0.0; n.1],
             t: 0.0,
             mode: Mode::Instantiated,
@@ -339,9 +343,9 @@ impl Instance {
         Ok(match role {
             Role::State(i) => self.x.get(i).copied().unwrap_or(f64::NAN),
             Role::Derivative(i) => {
-                let mut f = vec![0.0; self.x.len()];
-                self.plant()?.derivative(&self.x, &self.u, &mut f);
-                f.get(i).copied().unwrap_or(f64::NAN)
+                let plant = self.plant.as_deref().ok_or("the model is not built")?;
+                plant.derivative(&self.x, &self.u, &mut self.scratch);
+                self.scratch.get(i).copied().unwrap_or(f64::NAN)
             }
             Role::Input(i) => self.u.get(i).copied().unwrap_or(f64::NAN),
             Role::Output(i) => {
@@ -376,20 +380,21 @@ impl Instance {
             ));
         }
         let cfg = &self.checked.config;
-        let mut x = self.x.clone();
-        let plant = self.plant()?;
+        let x = &mut self.scratch;
+        x.copy_from_slice(&self.x);
+        let plant = self.plant.as_deref().ok_or("the model is not built")?;
         match cfg.method {
             CsMethod::Euler | CsMethod::Rk4 => {
                 let method = if cfg.method == CsMethod::Euler { FixedStep::Euler } else { FixedStep::Rk4 };
                 let n = if cfg.max_step > 0.0 { (h / cfg.max_step).ceil().max(1.0) as usize } else { 1 };
                 let hs = h / n as f64;
                 for k in 0..n {
-                    plant.fixed_step(method, &mut x, &self.u, t + k as f64 * hs, hs);
+                    plant.fixed_step(method, x, &self.u, t + k as f64 * hs, hs);
                 }
             }
             CsMethod::Dopri5 => {
                 let settings = Dopri5Settings { rtol: cfg.rtol, atol: cfg.atol, ..Default::default() };
-                plant.dopri5(settings, &mut x, &self.u, t, t + h)?;
+                plant.dopri5(settings, x, &self.u, t, t + h)?;
             }
         }
         if let Some(i) = x.iter().position(|v| !v.is_finite()) {
@@ -398,7 +403,7 @@ impl Instance {
                 "the state `{name}` became non-finite in the step from t = {t} s (try a smaller step)"
             ));
         }
-        self.x = x;
+        std::mem::swap(&mut self.x, &mut self.scratch);
         self.t = t + h;
         Ok(())
     }

@@ -24,6 +24,7 @@ builds both with `cargo build -p vdyn-cli -p vdyn-fmu`).
 import csv
 import io
 import math
+import os
 import pathlib
 import subprocess
 
@@ -41,10 +42,13 @@ STATES = {"st": ["x", "y", "steer", "v", "yaw", "yaw_rate", "slip"]}
 
 @pytest.fixture(scope="module")
 def fmu_library(vdyn_cli):
+    """libvdyn_fmu.so beside the vdyn binary; built with it (`cargo build -p vdyn-cli -p
+    vdyn-fmu`, a no-op when current) unless VDYN_CLI names the binary."""
     lib = pathlib.Path(vdyn_cli).parent / "libvdyn_fmu.so"
-    if not lib.is_file():
-        subprocess.run(["cargo", "build", "--quiet", "-p", "vdyn-fmu"], cwd=pathlib.Path(vdyn_cli).parents[2], check=True)
-    assert lib.is_file(), f"{lib}: build it with `cargo build -p vdyn-fmu`"
+    if not os.environ.get("VDYN_CLI"):
+        root = pathlib.Path(__file__).resolve().parents[3]
+        subprocess.run(["cargo", "build", "--quiet", "-p", "vdyn-cli", "-p", "vdyn-fmu"], cwd=root, check=True)
+    assert lib.is_file(), f"{lib}: build it with `cargo build -p vdyn-cli -p vdyn-fmu`"
     return lib
 
 
@@ -247,3 +251,50 @@ def test_the_readme_fmpy_example_runs_as_written(fmus, tmp_path, monkeypatch, ca
     exec(compile(blocks[0], "README.md fmpy example", "exec"), {"__name__": "__readme__"})
     out = capsys.readouterr().out
     assert re.fullmatch(r"yaw rate after 2 s: 0\.\d{4} rad/s\n", out), out
+
+
+def test_model_exchange_event_indicators_let_cvode_locate_the_low_speed_band(fmus):
+    # st braking at 1 m/s^2 from 3 m/s crosses the ends of its low-speed band (1.0 and 0.5 m/s,
+    # vdyn::models::st::LOW_SPEED_BAND) at t = 2.0 s and 2.5 s; fmpy's event handling records
+    # the located events between the 0.3 s output points, each before and after the event.
+    u = np.array([(0.0, 0.0, -1.0), (3.0, 0.0, -1.0)], dtype=[("time", np.float64), ("steer_rate", np.float64), ("accel", np.float64)])
+    result = simulate_fmu(
+        str(fmus["st"]),
+        fmi_type="ModelExchange",
+        solver="CVode",
+        relative_tolerance=1e-8,
+        output_interval=0.3,
+        start_values={"init.v": 3.0},
+        stop_time=3.0,
+        input=u,
+        output=["v"],
+    )
+    for t_event, v_event in [(2.0, 1.0), (2.5, 0.5)]:
+        at = np.abs(result["time"] - t_event) < 1e-6
+        assert at.sum() == 2, f"the event at {t_event} s was not located: {result['time']}"
+        assert np.all(np.abs(result["v"][at] - v_event) < 1e-6)
+
+
+def test_co_simulation_with_dopri5_inside_agrees_with_vdyn_dopri5(vdyn_cli, fmu_library, run_cli, tmp_path):
+    # The error-controlled integrator inside, restarted at every 10 ms communication point,
+    # against one vdyn DOPRI5 run, with constant inputs (a ramp steer).
+    path = tmp_path / "st-dopri5.fmu"
+    run_cli("fmu", "export", "--model", "st", "--integrator", "dopri5", "--rtol", "1e-10", "--atol", "1e-12", "-o", path)
+    assert validate_fmu(str(path)) == []
+    duration, u = 1.0, [0.05, 0.5]
+    result = simulate_fmu(
+        str(path),
+        fmi_type="CoSimulation",
+        output_interval=0.01,
+        start_values={"init.v": 20.0},
+        stop_time=duration,
+        input=np.array([(0.0, *u), (duration, *u)], dtype=[("time", np.float64), ("steer_rate", np.float64), ("accel", np.float64)]),
+    )
+    scenario = tmp_path / "st-dopri5.toml"
+    scenario.write_text(
+        f'vehicle = "bmw-320i"\nmodel = "st"\nduration = {duration}\ninputs = [{u[0]}, {u[1]}]\n'
+        '[initial]\nv = 20.0\n[integrator]\nmethod = "dopri5"\nstep = 0.01\nrtol = 1e-10\natol = 1e-12\n'
+    )
+    out = tmp_path / "st-dopri5.csv"
+    run_cli("simulate", scenario, "-o", out)
+    assert_close(result, read_run(out), STATES["st"], 1e-6)
