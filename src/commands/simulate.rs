@@ -24,7 +24,9 @@ Either give a scenario file (TOML; see examples/scenarios/), or the flag form:
 Axes are CommonRoad's: x east, y north, yaw counter-clockwise from x, steering angle positive to the \
 left. --init takes CommonRoad's 7-value core state x, y, steer, v, yaw, yaw_rate, slip (each may \
 carry a unit, e.g. 60km/h); --state takes the model's full state in model order; --input the \
-model's inputs in model order (CommonRoad models: steer_rate, accel), held constant.
+model's inputs in model order (CommonRoad models: steer_rate, accel), held constant. A scenario's \
+held_inputs gives one row of inputs per step of euler or rk4, row k held over step k (as an FMI \
+Co-Simulation host holds an FMU's inputs over each communication step; see vdyn fmu export).
 
 CSV columns: t, the model's states in model order, the inputs as u_<name>, then cg_x, cg_y, \
 heading, speed, yaw_rate_out, long_accel, lat_accel, steer_angle, slip_angle_cg (and \

@@ -167,19 +167,21 @@ def test_co_simulation_with_rk4_reproduces_vdyn_simulate(fmus, run_cli, tmp_path
 
 
 @pytest.mark.parametrize("model", MODELS)
-def test_model_exchange_with_euler_reproduces_vdyn_simulate_euler(fmus, run_cli, tmp_path, model):
-    rows = step_steer_rows(1.0)
+@pytest.mark.parametrize("maneuver", ["step-steer", "iso3888-2"])
+def test_model_exchange_with_euler_reproduces_vdyn_simulate_euler(fmus, run_cli, tmp_path, iso3888_rows, model, maneuver):
+    rows = step_steer_rows(1.0) if maneuver == "step-steer" else iso3888_rows
+    v0 = 60 / 3.6 if maneuver == "iso3888-2" else 20.0
     result = simulate_fmu(
         str(fmus[model]),
         fmi_type="ModelExchange",
         solver="Euler",
         step_size=STEP,
         output_interval=STEP,
-        start_values={"init.v": 20.0},
+        start_values={"init.v": v0},
         stop_time=len(rows) * STEP,
         input=input_signal(rows),
     )
-    run = simulate_held(run_cli, tmp_path, model, rows, 20.0, "euler")
+    run = simulate_held(run_cli, tmp_path, model, rows, v0, "euler")
     assert_close(result, run, state_names(run_cli, model), 1e-9)
 
 
@@ -298,3 +300,15 @@ def test_co_simulation_with_dopri5_inside_agrees_with_vdyn_dopri5(vdyn_cli, fmu_
     out = tmp_path / "st-dopri5.csv"
     run_cli("simulate", scenario, "-o", out)
     assert_close(result, read_run(out), STATES["st"], 1e-6)
+
+
+@pytest.mark.parametrize("interface, fmi_type", [("cs", "CoSimulation"), ("me", "ModelExchange")])
+def test_an_fmu_of_one_interface_validates_and_runs_in_it(run_cli, fmu_library, tmp_path, interface, fmi_type):
+    path = tmp_path / f"ks-{interface}.fmu"
+    run_cli("fmu", "export", "--model", "ks", "--interface", interface, "-o", path)
+    assert validate_fmu(str(path)) == []
+    md = fmpy.read_model_description(str(path))
+    assert (md.coSimulation is not None, md.modelExchange is not None) == (interface == "cs", interface == "me")
+    # ks at 10 m/s straight on, no inputs: x = 10 t exactly.
+    result = simulate_fmu(str(path), fmi_type=fmi_type, start_values={"init.v": 10.0}, stop_time=0.5, output_interval=0.01, output=["x"])
+    assert abs(result["x"][-1] - 5.0) < 1e-9
