@@ -962,6 +962,66 @@ mod tests {
     }
 
     #[test]
+    fn the_model_exchange_entry_points_hand_over_states_derivatives_and_event_indicators() {
+        let dir = std::env::temp_dir().join(format!("vdyn-fmu-ffi-me-{}", std::process::id()));
+        export(&dir, "st");
+        let uri = CString::new(format!("file://{}", dir.display())).unwrap();
+        // SAFETY: valid strings, no callbacks; arrays of the lengths passed; the component is
+        // used only here and freed once.
+        unsafe {
+            let c = fmi2Instantiate(c"me".as_ptr(), 0, c"".as_ptr(), uri.as_ptr(), std::ptr::null(), 0, 0);
+            assert!(!c.is_null());
+            assert_eq!(fmi2EnterInitializationMode(c), OK);
+            assert_eq!(fmi2SetReal(c, [4004u32, 2002].as_ptr(), 2, [15.0, 1.0].as_ptr()), OK);
+            assert_eq!(fmi2ExitInitializationMode(c), OK);
+            let mut info = EventInfo {
+                new_discrete_states_needed: 1,
+                terminate_simulation: 1,
+                nominals_changed: 1,
+                values_changed: 1,
+                next_event_time_defined: 1,
+                next_event_time: 1.0,
+            };
+            assert_eq!(fmi2NewDiscreteStates(c, &mut info), OK);
+            assert_eq!(
+                (info.new_discrete_states_needed, info.terminate_simulation, info.next_event_time_defined),
+                (0, 0, 0)
+            );
+            assert_eq!(fmi2EnterContinuousTimeMode(c), OK);
+            let mut x = [0.0; 7];
+            assert_eq!(fmi2GetContinuousStates(c, x.as_mut_ptr(), 7), OK);
+            assert_eq!(x[3], 15.0);
+            // x' = v cos(ψ + β), v' = the demand, at the initial state straight on.
+            let mut dx = [0.0; 7];
+            assert_eq!(fmi2GetDerivatives(c, dx.as_mut_ptr(), 7), OK);
+            assert_eq!((dx[0], dx[3]), (15.0, 1.0));
+            x[3] = 0.75;
+            assert_eq!(fmi2SetTime(c, 0.5), OK);
+            assert_eq!(fmi2SetContinuousStates(c, x.as_ptr(), 7), OK);
+            let mut z = [0.0; 7];
+            assert_eq!(fmi2GetEventIndicators(c, z.as_mut_ptr(), 7), OK);
+            assert_eq!((z[5], z[6]), (0.25, -0.25));
+            let (mut enter, mut stop) = (1, 1);
+            assert_eq!(fmi2CompletedIntegratorStep(c, 1, &mut enter, &mut stop), OK);
+            assert_eq!((enter, stop), (0, 0));
+            let mut nominal = [0.0; 7];
+            assert_eq!(fmi2GetNominalsOfContinuousStates(c, nominal.as_mut_ptr(), 7), OK);
+            assert_eq!(nominal, [1.0; 7]);
+            // Wrong counts and the absent types are errors; none for zero values.
+            assert_eq!(fmi2GetDerivatives(c, dx.as_mut_ptr(), 3), ERROR);
+            assert_eq!(fmi2GetEventIndicators(c, z.as_mut_ptr(), 2), ERROR);
+            let mut i = [0];
+            assert_eq!(fmi2GetInteger(c, [1u32].as_ptr(), 0, i.as_mut_ptr()), OK);
+            assert_eq!(fmi2GetInteger(c, [1u32].as_ptr(), 1, i.as_mut_ptr()), ERROR);
+            assert_eq!(fmi2GetFMUstate(c, &mut std::ptr::null_mut()), ERROR);
+            assert_eq!(fmi2DoStep(c, 0.5, 0.01, 1), ERROR, "no doStep in Model Exchange");
+            assert_eq!(fmi2Terminate(c), OK);
+            fmi2FreeInstance(c);
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
     fn resource_uris_are_decoded() {
         assert_eq!(resource_dir("file:///tmp/a%20b/resources").unwrap(), PathBuf::from("/tmp/a b/resources"));
         assert_eq!(resource_dir("file:/tmp/x").unwrap(), PathBuf::from("/tmp/x"));

@@ -16,6 +16,14 @@
 //!
 //! Conventions are the models' (see [`vdyn::models`]): SI units, CommonRoad's earth axes for
 //! the CommonRoad family (x east, y north, yaw counter-clockwise, steering positive left).
+//!
+//! # Why FMI 2.0, written by hand
+//!
+//! FMI 2.0 is the version ASAM OSI's OSMP packaging and most importers (Simulink, Dymola,
+//! OpenModelica, CarMaker) accept, and fmpy validates and runs it in both interfaces; its C
+//! ABI is some forty functions of plain types, written here against the standard's signatures
+//! with no binding generator (the `fmi-export` crate for FMI 3.0 runs bindgen and needs
+//! libclang at build time). FMI 3.0 is not built: `vdyn fmu export --fmi 3` says so.
 
 pub mod archive;
 pub mod description;
