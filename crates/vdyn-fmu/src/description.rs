@@ -104,6 +104,10 @@ pub fn model_description(layout: &Layout, header: &Header) -> Result<String, Str
         body.push_str(&unit_element(u));
     }
     body.push_str("  </UnitDefinitions>\n");
+    // The categories the library's messages carry (`ffi.rs`).
+    body.push_str(
+        "  <LogCategories>\n    <Category name=\"logStatusError\" description=\"Errors: a call that failed, and why\"/>\n    <Category name=\"logAll\" description=\"Every message\"/>\n  </LogCategories>\n",
+    );
     let _ = writeln!(
         body,
         "  <DefaultExperiment startTime=\"0\" stopTime=\"{}\" stepSize=\"{}\"/>",
@@ -239,6 +243,13 @@ mod tests {
                 (Some("1"), Some("-2"), None)
             );
             assert!(root.children().any(|n| n.has_tag_name("ModelExchange")));
+            // The categories ffi.rs logs with are declared.
+            let categories: Vec<_> = root
+                .descendants()
+                .filter(|n| n.has_tag_name("Category"))
+                .filter_map(|n| n.attribute("name"))
+                .collect();
+            assert_eq!(categories, ["logStatusError", "logAll"]);
         }
         assert!(!describe(ModelKind::St, false).contains("<ModelExchange"));
     }
