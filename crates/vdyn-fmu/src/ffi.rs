@@ -210,13 +210,30 @@ pub fn resource_dir(uri: &str) -> Result<PathBuf, String> {
 }
 
 /// Reads the FMU's configuration and vehicle from `resources` and builds the instance.
-fn instantiate(resources: &str, interface: Interface) -> Result<Instance, String> {
+fn instantiate(resources: &str, interface: Interface, guid: Option<&str>) -> Result<Instance, String> {
     let dir = resource_dir(resources)?;
     let read = |name: &str| {
         let path = dir.join(name);
         std::fs::read_to_string(&path).map_err(|e| format!("cannot read `{}`: {e}", path.display()))
     };
     let checked = Config::from_toml(&read(CONFIG_FILE)?)?;
+    let cfg = &checked.config;
+    if let Some(g) = guid
+        && !cfg.guid.is_empty()
+        && g != cfg.guid
+    {
+        return Err(format!(
+            "fmuGUID `{g}` is not this FMU's `{}`: modelDescription.xml and resources/{CONFIG_FILE} come from different exports",
+            cfg.guid
+        ));
+    }
+    let offered = match interface {
+        Interface::ModelExchange => cfg.model_exchange,
+        Interface::CoSimulation => cfg.co_simulation,
+    };
+    if !offered {
+        return Err(format!("this FMU does not offer {interface:?} (see its modelDescription.xml)"));
+    }
     let vehicle = vdyn::Vehicle::from_toml(&read(VEHICLE_FILE)?, VEHICLE_FILE, &vdyn::UnitContext::default())
         .map_err(|e| e.to_string())?;
     Instance::new(checked, vehicle, interface)
@@ -250,7 +267,7 @@ pub extern "C" fn fmi2GetVersion() -> *const c_char {
 pub unsafe extern "C" fn fmi2Instantiate(
     instance_name: *const c_char,
     fmu_type: c_int,
-    _guid: *const c_char,
+    guid: *const c_char,
     resource_location: *const c_char,
     functions: *const CallbackFunctions,
     _visible: Boolean,
@@ -259,7 +276,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
     // SAFETY: null or the importer's callback structure, valid while the component lives.
     let functions = unsafe { functions.as_ref() };
     // SAFETY: null or NUL-terminated strings (the standard's contract).
-    let (name, resources) = unsafe { (string(instance_name), string(resource_location)) };
+    let (name, resources, guid) = unsafe { (string(instance_name), string(resource_location), string(guid)) };
     let name = name.map(CStr::to_owned).unwrap_or_default();
     let result = catch_unwind(AssertUnwindSafe(|| -> Result<Handle, String> {
         let interface = match fmu_type {
@@ -275,7 +292,8 @@ pub unsafe extern "C" fn fmi2Instantiate(
             .ok_or("fmuResourceLocation is null: the FMU needs its resources folder")?
             .to_str()
             .map_err(|_| "fmuResourceLocation is not UTF-8".to_string())?;
-        let instance = instantiate(resources, interface)?;
+        let guid = guid.map(|g| g.to_str().map_err(|_| "fmuGUID is not UTF-8".to_string())).transpose()?;
+        let instance = instantiate(resources, interface, guid)?;
         Ok(Handle {
             instance,
             name: name.clone(),
@@ -1018,6 +1036,22 @@ mod tests {
             assert_eq!(fmi2Terminate(c), OK);
             fmi2FreeInstance(c);
         }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn a_foreign_guid_and_an_interface_not_offered_are_refused() {
+        let dir = std::env::temp_dir().join(format!("vdyn-fmu-ffi-guid-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let config = Config { guid: "{1}".into(), model_exchange: false, ..Config::new("st") };
+        std::fs::write(dir.join(CONFIG_FILE), config.to_toml()).unwrap();
+        std::fs::write(dir.join(VEHICLE_FILE), vdyn::Vehicle::preset("bmw-320i").unwrap().to_toml()).unwrap();
+        let uri = dir.display().to_string();
+        assert!(instantiate(&format!("file://{uri}"), Interface::CoSimulation, Some("{1}")).is_ok());
+        let e = instantiate(&format!("file://{uri}"), Interface::CoSimulation, Some("{2}")).unwrap_err();
+        assert!(e.starts_with("fmuGUID `{2}` is not this FMU's `{1}`"), "{e}");
+        let e = instantiate(&format!("file://{uri}"), Interface::ModelExchange, Some("{1}")).unwrap_err();
+        assert!(e.contains("does not offer ModelExchange"), "{e}");
         let _ = std::fs::remove_dir_all(&dir);
     }
 

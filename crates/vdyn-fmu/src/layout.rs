@@ -80,6 +80,22 @@ pub struct Config {
     pub rtol: f64,
     /// Absolute tolerance of `dopri5`.
     pub atol: f64,
+    /// The `guid` of the FMU's modelDescription.xml, which the host passes to
+    /// `fmi2Instantiate`: a different one means the description and the resources disagree.
+    /// Empty: not checked.
+    #[serde(default)]
+    pub guid: String,
+    /// Whether the FMU offers Model Exchange (`fmi2Instantiate` refuses the interfaces the
+    /// FMU does not offer).
+    #[serde(default = "yes")]
+    pub model_exchange: bool,
+    /// Whether the FMU offers Co-Simulation.
+    #[serde(default = "yes")]
+    pub co_simulation: bool,
+}
+
+fn yes() -> bool {
+    true
 }
 
 /// The configuration, checked: the model kind and options parsed.
@@ -107,6 +123,9 @@ impl Config {
             max_step: 0.0,
             rtol: 1e-6,
             atol: 1e-8,
+            guid: String::new(),
+            model_exchange: true,
+            co_simulation: true,
         }
     }
 

@@ -143,6 +143,18 @@ pub fn build(
         stop_time: 10.0,
     };
     let model_description = description::model_description(layout, &header)?;
+    let guid = model_description
+        .split_once("guid=\"")
+        .and_then(|(_, rest)| rest.split_once('"'))
+        .map(|(g, _)| g.to_string())
+        .ok_or("modelDescription.xml without a guid")?;
+    // What the shared library checks at instantiation: the description's guid and interfaces.
+    let config = &Config {
+        guid,
+        model_exchange: interfaces.model_exchange,
+        co_simulation: interfaces.co_simulation,
+        ..config.clone()
+    };
     let doc = documentation(config, vehicle, layout, interfaces);
     let entries = vec![
         archive::Entry { path: "modelDescription.xml".into(), data: model_description.clone().into_bytes() },
@@ -233,7 +245,11 @@ mod tests {
         let text = |p: &str| {
             String::from_utf8(fmu.entries.iter().find(|e| e.path == p).unwrap().data.clone()).unwrap()
         };
-        assert_eq!(Config::from_toml(&text("resources/vdyn-fmu.toml")).unwrap().config, Config::new("mb"));
+        let written = Config::from_toml(&text("resources/vdyn-fmu.toml")).unwrap().config;
+        assert!(
+            fmu.model_description.contains(&format!("guid=\"{}\"", written.guid)) && written.guid.len() == 38
+        );
+        assert_eq!(written, Config { guid: written.guid.clone(), ..Config::new("mb") });
         let back =
             vdyn::Vehicle::from_toml(&text("resources/vehicle.toml"), "v", &vdyn::UnitContext::default())
                 .unwrap();
