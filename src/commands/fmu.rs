@@ -50,6 +50,7 @@ pub struct FmuArgs {
 #[derive(Debug, Subcommand)]
 enum FmuAction {
     /// Write a model on a vehicle as an .fmu archive.
+    #[command(long_about = LONG_ABOUT)]
     Export(Box<ExportArgs>),
 }
 
@@ -102,7 +103,7 @@ struct ExportArgs {
     /// Relative tolerance of dopri5.
     #[arg(long, default_value = "1e-6")]
     rtol: f64,
-    /// Absolute tolerance of dopri5.
+    /// Absolute tolerance of dopri5 (in each state's own unit).
     #[arg(long, default_value = "1e-8")]
     atol: f64,
     /// Standstill and low speed: physical or commonroad (see `vdyn simulate --help`).
