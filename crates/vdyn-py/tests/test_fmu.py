@@ -162,6 +162,8 @@ def test_co_simulation_with_rk4_reproduces_vdyn_simulate(fmus, run_cli, tmp_path
     run = simulate_held(run_cli, tmp_path, model, rows, v0, "rk4")
     names = state_names(run_cli, model)
     assert_close(result, run, names, 1e-9)
+    # The FMU's outputs that depend on the state alone are the run file's derived columns.
+    assert_close(result, run, ["cg_x", "cg_y", "heading", "speed", "steer_angle", "slip_angle_cg"], 1e-9)
     # The run did something: the car turned.
     assert abs(run["yaw"][-1]) > 0.01 or abs(run["y"][-1]) > 0.5
 
