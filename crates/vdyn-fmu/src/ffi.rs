@@ -1056,6 +1056,25 @@ mod tests {
     }
 
     #[test]
+    fn a_panic_inside_an_entry_point_is_caught_and_returned_as_fatal() {
+        let dir = std::env::temp_dir().join(format!("vdyn-fmu-ffi-panic-{}", std::process::id()));
+        export(&dir, "st");
+        let uri = CString::new(format!("file://{}", dir.display())).unwrap();
+        // SAFETY: valid strings, no callbacks; the component is used only here and freed once.
+        unsafe {
+            let c = fmi2Instantiate(c"p".as_ptr(), 1, c"".as_ptr(), uri.as_ptr(), std::ptr::null(), 0, 0);
+            assert!(!c.is_null());
+            // The wrapper every entry point runs its body in.
+            assert_eq!(with(c, "test", |_| panic!("a bug")), FATAL);
+            assert_eq!(with(c, "test", |_| Err("an error".into())), ERROR);
+            // The component is still usable after the caught panic.
+            assert_eq!(fmi2EnterInitializationMode(c), OK);
+            fmi2FreeInstance(c);
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
     fn resource_uris_are_decoded() {
         assert_eq!(resource_dir("file:///tmp/a%20b/resources").unwrap(), PathBuf::from("/tmp/a b/resources"));
         assert_eq!(resource_dir("file:/tmp/x").unwrap(), PathBuf::from("/tmp/x"));
