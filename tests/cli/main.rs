@@ -12,6 +12,7 @@ mod cdp;
 mod diagram;
 mod edge;
 mod explore;
+mod fmu;
 mod foundation;
 mod kinematics;
 mod models;
