@@ -18,8 +18,9 @@ Simulink, Dymola, OpenModelica, fmpy and other FMI importers.
   vdyn fmu export --model st --vehicle bmw-320i -o st.fmu
 
 The FMU is a ZIP archive: modelDescription.xml, the shared library binaries/linux64/vdyn_fmu.so \
-(64-bit Linux), resources/vdyn-fmu.toml (model and solver) and resources/vehicle.toml (the \
-vehicle, SI), and documentation/index.html. Its variables, all Real and SI with FMI unit \
+(64-bit Linux), resources/vdyn-fmu.toml (model and solver), resources/vehicle.toml (the \
+vehicle, SI) with the .tir files its [tires] name in resources/tires/, and \
+documentation/index.html. Its variables, all Real and SI with FMI unit \
 definitions: the model's states (outputs), their derivatives der(<state>), the model's inputs \
 (inputs, held by Co-Simulation over each communication step), the standard outputs (cg_x, cg_y, \
 heading, speed, yaw_rate_out, long_accel, lat_accel, steer_angle, slip_angle_cg), the initial \
@@ -217,7 +218,12 @@ fn export(a: &ExportArgs) -> Result<()> {
     if !library.starts_with(b"\x7fELF") {
         bail!("the FMU library `{}` is not a shared library (no ELF header)", path.display());
     }
-    let fmu = vdyn_fmu::build(&config, &vehicle, interfaces, library).map_err(|e| anyhow!("{e}"))?;
+    // The directory `[tires]` paths are relative to: the vehicle file's (none for a preset).
+    let vehicle_dir = vdyn::vehicle::find_preset(&a.vehicle)
+        .is_none()
+        .then(|| Path::new(&a.vehicle).parent().map(Path::to_path_buf).unwrap_or_default());
+    let fmu = vdyn_fmu::build(&config, &vehicle, vehicle_dir.as_deref(), interfaces, library)
+        .map_err(|e| anyhow!("{e}"))?;
     let bytes = vdyn_fmu::archive::zip(&fmu.entries).map_err(|e| anyhow!("{e}"))?;
     write_text("--output", &a.output, &bytes)?;
     let info = vdyn::models::ModelKind::from_name(&a.model).map_err(|e| anyhow!("--model: {e}"))?.info();

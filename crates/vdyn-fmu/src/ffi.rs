@@ -234,8 +234,13 @@ fn instantiate(resources: &str, interface: Interface, guid: Option<&str>) -> Res
     if !offered {
         return Err(format!("this FMU does not offer {interface:?} (see its modelDescription.xml)"));
     }
-    let vehicle = vdyn::Vehicle::from_toml(&read(VEHICLE_FILE)?, VEHICLE_FILE, &vdyn::UnitContext::default())
-        .map_err(|e| e.to_string())?;
+    // `[tires]` property files are read relative to the resources (`resources/tires/`).
+    let vehicle = vdyn::Vehicle::from_toml_at(
+        &read(VEHICLE_FILE)?,
+        &dir.join(VEHICLE_FILE),
+        &vdyn::UnitContext::default(),
+    )
+    .map_err(|e| e.to_string())?;
     Instance::new(checked, vehicle, interface)
 }
 

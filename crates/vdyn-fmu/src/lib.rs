@@ -102,11 +102,15 @@ pub struct Fmu {
 /// # Errors
 ///
 /// An invalid configuration, a model that cannot be built on the vehicle (the missing
-/// parameter named), a vehicle that does not survive the trip through `resources/vehicle.toml`
-/// (tire property files), or a parameter without a unit.
+/// parameter named), a tire property file that cannot be read, a vehicle that does not survive
+/// the trip through `resources/vehicle.toml`, or a parameter without a unit.
+///
+/// The `.tir` files a vehicle's `[tires]` names (relative to `vehicle_dir`, the vehicle file's
+/// directory, unless absolute) travel as `resources/tires/front.tir` and `rear.tir`.
 pub fn build(
     config: &Config,
     vehicle: &vdyn::Vehicle,
+    vehicle_dir: Option<&std::path::Path>,
     interfaces: Interfaces,
     library: Vec<u8>,
 ) -> Result<Fmu, String> {
@@ -117,12 +121,34 @@ pub fn build(
                 .to_string(),
         );
     }
-    let text = vehicle.to_toml();
-    let back = vdyn::Vehicle::from_toml(&text, layout::VEHICLE_FILE, &vdyn::UnitContext::default())
+    // The tire property files, copied into the FMU and named relative to its resources.
+    let mut packed = vehicle.clone();
+    let mut tire_files = Vec::new();
+    if let Some(specs) = &mut packed.tires {
+        for (axle, spec) in [("front", Some(&mut specs.front)), ("rear", specs.rear.as_mut())] {
+            if let Some(vdyn::tire::spec::TireSpec::File(path)) = spec {
+                let given = std::path::Path::new(path.as_str());
+                let full = match vehicle_dir {
+                    Some(dir) if given.is_relative() => dir.join(given),
+                    _ => given.to_path_buf(),
+                };
+                let data = std::fs::read(&full)
+                    .map_err(|e| format!("`tires.{axle}`: cannot read `{}`: {e}", full.display()))?;
+                let name = format!("tires/{axle}.tir");
+                tire_files.push(archive::Entry { path: format!("resources/{name}"), data });
+                *path = name;
+            }
+        }
+    }
+    let text = packed.to_toml();
+    let mut back = vdyn::Vehicle::from_toml(&text, layout::VEHICLE_FILE, &vdyn::UnitContext::default())
         .map_err(|e| format!("vehicle `{}` cannot be written into the FMU: {e}", vehicle.name))?;
-    if &back != vehicle {
+    // The library reads the copied files with the same parser (`Vehicle::from_toml_at`); the
+    // rest of the vehicle must survive its text.
+    back.tire_models = packed.tire_models.clone();
+    if back != packed {
         return Err(format!(
-            "vehicle `{}` cannot be written into the FMU: its `[tires]` read property files, which an FMU does not carry yet",
+            "vehicle `{}` cannot be written into the FMU: it does not read back as written",
             vehicle.name
         ));
     }
@@ -156,7 +182,7 @@ pub fn build(
         ..config.clone()
     };
     let doc = documentation(config, vehicle, layout, interfaces);
-    let entries = vec![
+    let entries: Vec<archive::Entry> = [
         archive::Entry { path: "modelDescription.xml".into(), data: model_description.clone().into_bytes() },
         archive::Entry { path: format!("binaries/{PLATFORM}/{MODEL_IDENTIFIER}.so"), data: library },
         archive::Entry {
@@ -165,7 +191,10 @@ pub fn build(
         },
         archive::Entry { path: format!("resources/{}", layout::VEHICLE_FILE), data: text.into_bytes() },
         archive::Entry { path: "documentation/index.html".into(), data: doc.into_bytes() },
-    ];
+    ]
+    .into_iter()
+    .chain(tire_files)
+    .collect();
     Ok(Fmu { model_description, entries })
 }
 
@@ -229,7 +258,7 @@ mod tests {
     fn an_fmu_has_the_standard_layout_and_its_resources_rebuild_the_instance() {
         let both = Interfaces { model_exchange: true, co_simulation: true };
         let vehicle = vdyn::Vehicle::preset("bmw-320i").unwrap();
-        let fmu = build(&Config::new("mb"), &vehicle, both, library()).unwrap();
+        let fmu = build(&Config::new("mb"), &vehicle, None, both, library()).unwrap();
         let paths: Vec<_> = fmu.entries.iter().map(|e| e.path.as_str()).collect();
         assert_eq!(
             paths,
@@ -261,12 +290,18 @@ mod tests {
     fn what_cannot_become_an_fmu_is_refused_with_the_reason() {
         let cs = Interfaces { model_exchange: false, co_simulation: true };
         let bmw = vdyn::Vehicle::preset("bmw-320i").unwrap();
-        let e = build(&Config::new("st"), &bmw, cs, b"\x7fELF old".to_vec()).unwrap_err();
+        let e = build(&Config::new("st"), &bmw, None, cs, b"\x7fELF old".to_vec()).unwrap_err();
         assert!(e.contains("not the one built with this vdyn"), "{e}");
         let truck = vdyn::Vehicle::preset("semi-trailer-truck").unwrap();
-        let e = build(&Config::new("mb"), &truck, cs, library()).unwrap_err();
+        let e = build(&Config::new("mb"), &truck, None, cs, library()).unwrap_err();
         assert!(e.contains("semi-trailer-truck") && e.contains("`multibody`"), "{e}");
-        let e = build(&Config::new("bicycle"), &bmw, cs, library()).unwrap_err();
+        let e = build(&Config::new("bicycle"), &bmw, None, cs, library()).unwrap_err();
         assert!(e.starts_with("`model`: unknown model `bicycle`"), "{e}");
+        // A tire property file that is not there.
+        let text = format!("{}\n[tires]\nfront = \"no-such.tir\"\n", bmw.to_toml());
+        let tired = vdyn::Vehicle::from_toml(&text, "t.toml", &vdyn::UnitContext::default()).unwrap();
+        let dir = std::env::temp_dir();
+        let e = build(&Config::new("stn"), &tired, Some(&dir), cs, library()).unwrap_err();
+        assert!(e.starts_with("`tires.front`: cannot read") && e.contains("no-such.tir"), "{e}");
     }
 }

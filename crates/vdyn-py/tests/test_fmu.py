@@ -314,3 +314,40 @@ def test_an_fmu_of_one_interface_validates_and_runs_in_it(run_cli, fmu_library, 
     # ks at 10 m/s straight on, no inputs: x = 10 t exactly.
     result = simulate_fmu(str(path), fmi_type=fmi_type, start_values={"init.v": 10.0}, stop_time=0.5, output_interval=0.01, output=["x"])
     assert abs(result["x"][-1] - 5.0) < 1e-9
+
+
+def test_a_vehicle_with_a_tire_property_file_travels_in_the_fmu(run_cli, fmu_library, tmp_path):
+    # The BMW with a shipped MF 5.2 .tir file on both axles (`[tires] front`, the rear following
+    # it): the FMU carries the file in resources/tires/ and runs as vdyn simulate does.
+    import shutil
+    import zipfile
+
+    root = pathlib.Path(__file__).resolve().parents[3]
+    (tmp_path / "tires").mkdir()
+    shutil.copy(root / "data" / "tires" / "chrono_mf_185_80R14.tir", tmp_path / "tires" / "car.tir")
+    car = tmp_path / "car.toml"
+    car.write_text(run_cli("vehicles", "show", "bmw-320i") + '\n[tires]\nfront = "tires/car.tir"\n')
+    path = tmp_path / "mb-tir.fmu"
+    run_cli("fmu", "export", "--model", "mb", "--vehicle", car, "-o", path)
+    assert validate_fmu(str(path)) == []
+    assert "resources/tires/front.tir" in zipfile.ZipFile(path).namelist()
+    rows = step_steer_rows(1.0)
+    result = simulate_fmu(
+        str(path),
+        fmi_type="CoSimulation",
+        start_values={"init.v": 20.0},
+        stop_time=len(rows) * STEP,
+        output_interval=STEP,
+        input=input_signal(rows),
+    )
+    body = ",\n".join(f"[{u[0]!r}, {u[1]!r}]" for u in rows)
+    scenario = tmp_path / "tir.toml"
+    scenario.write_text(
+        f'vehicle = "{car}"\nmodel = "mb"\nduration = {len(rows) * STEP!r}\nheld_inputs = [\n{body}\n]\n[initial]\nv = 20.0\n'
+    )
+    run_cli("simulate", scenario, "-o", tmp_path / "tir.csv")
+    run = read_run(tmp_path / "tir.csv")
+    assert_close(result, run, state_names(run_cli, "mb"), 1e-9)
+    # Another tire than CommonRoad's PAC2002: another response.
+    plain = simulate_held(run_cli, tmp_path, "mb", rows, 20.0, "rk4")
+    assert abs(plain["yaw_rate"][-1] - run["yaw_rate"][-1]) > 1e-4
