@@ -36,7 +36,8 @@ or status 400 with {\"error\": \"…\"} naming the key, the value and what was e
   /api/simulate?k=v&…     a run: vehicle (a preset), model, maneuver (step-steer, sine-with-dwell, \
 lane-change, circle, braking), speed, duration, step, the maneuver's size (steer for the steering \
 maneuvers, radius for circle, decel for braking) and vehicle.<parameter>=value for any key of a \
-vehicle file (vehicle.mass=1500kg); at most 60 s and 60000 steps. The answer is {\"summary\": <vdyn \
+vehicle file (vehicle.mass=1500kg); at most 60 s and 60000 steps, and four runs at once (more are \
+answered 503). The answer is {\"summary\": <vdyn \
 simulate --json>, \"scenario\": \"<the scenario file that reproduces it>\", \"vehicle_file\": \"<the \
 vehicle, when a parameter was changed>\", \"rows\": N, \"player\": \"<the vdyn animate page>\", \"plot\": \
 \"<the vdyn plot SVG>\"}.";
@@ -126,6 +127,31 @@ impl Drop for Slot {
     fn drop(&mut self) {
         self.0.fetch_sub(1, Ordering::SeqCst);
     }
+}
+
+/// The most simulations run at once (each takes up to a few seconds of one core); more are
+/// answered 503 until one ends.
+const MAX_SIMULATIONS: usize = 4;
+
+/// The simulations running now.
+static SIMULATIONS: AtomicUsize = AtomicUsize::new(0);
+
+/// Runs `run` if fewer than [`MAX_SIMULATIONS`] are counted in `running`, counting it while it
+/// runs (however it ends); `None` when as many are running already.
+fn simulating<T>(running: &AtomicUsize, run: impl FnOnce() -> T) -> Option<T> {
+    /// Given back when dropped.
+    struct Counted<'a>(&'a AtomicUsize);
+    impl Drop for Counted<'_> {
+        fn drop(&mut self) {
+            self.0.fetch_sub(1, Ordering::SeqCst);
+        }
+    }
+    if running.fetch_add(1, Ordering::SeqCst) >= MAX_SIMULATIONS {
+        running.fetch_sub(1, Ordering::SeqCst);
+        return None;
+    }
+    let _counted = Counted(running);
+    Some(run())
 }
 
 /// The vehicle parameters the simulation panel offers to move, by their key in a vehicle file.
@@ -222,9 +248,13 @@ fn answer(request: &http::Request, page: &str) -> Vec<u8> {
         return http::response(200, "text/html; charset=utf-8", page.as_bytes());
     }
     match request.path.strip_prefix("/api/") {
-        Some("simulate") => match simulate::simulate(&request.query) {
-            Ok(body) => http::response(200, "application/json", body.as_bytes()),
-            Err(why) => error(400, &why),
+        Some("simulate") => match simulating(&SIMULATIONS, || simulate::simulate(&request.query)) {
+            None => error(
+                503,
+                &format!("{MAX_SIMULATIONS} simulations are running already; try again when one has ended"),
+            ),
+            Some(Ok(body)) => http::response(200, "application/json", body.as_bytes()),
+            Some(Err(why)) => error(400, &why),
         },
         Some(name) if ANALYSES.contains(&name) => match analysis(name, &request.query) {
             Ok(body) => http::response(200, "application/json", body.as_bytes()),
@@ -374,6 +404,25 @@ mod tests {
             "{err}"
         );
         assert!(analysis("limits", &[q("vehicle", "bmw-320i"), q("mu", "0.9")].concat()).is_ok());
+    }
+
+    #[test]
+    fn explore_runs_a_few_simulations_at_once_only() {
+        let running = AtomicUsize::new(0);
+        // Each run started inside the one before it: the fifth finds four running.
+        let nested = simulating(&running, || {
+            simulating(&running, || {
+                simulating(&running, || {
+                    simulating(&running, || (running.load(Ordering::SeqCst), simulating(&running, || ())))
+                })
+            })
+        });
+        assert_eq!(nested, Some(Some(Some(Some((4, None))))));
+        assert_eq!(running.load(Ordering::SeqCst), 0, "every slot is given back");
+        // Also when a run panics.
+        let caught = std::panic::catch_unwind(|| simulating(&running, || panic!("a defect")));
+        assert!(caught.is_err());
+        assert_eq!(running.load(Ordering::SeqCst), 0);
     }
 
     #[test]
