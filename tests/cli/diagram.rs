@@ -473,6 +473,25 @@ fn bad_diagram_paths_are_one_line_errors() {
         base.iter().map(|s| s.to_string()).chain(std::iter::once(p.to_string())).collect::<Vec<_>>()
     };
     fails_with(&with("figure.pdf"), &["--diagram", "figure.pdf", ".svg or .png"]);
+    // The same for the new figures: all limits, and the wheel loads from above.
+    fails_with(
+        &limits_args("0.9", &["--diagram", "limits.jpg"]),
+        &["--diagram", "limits.jpg", ".svg or .png"],
+    );
+    fails_with(
+        &[
+            "loads",
+            "--weight",
+            "3000N",
+            "--wheel",
+            "1,0",
+            "--wheel=-1,0.5",
+            "--wheel=-1,-0.5",
+            "--diagram",
+            "w",
+        ],
+        &["--diagram", "`w`", ".svg or .png"],
+    );
     fails_with(&with("no-such-dir/figure.svg"), &["--diagram", "no-such-dir"]);
     let dir = scratch("diagram-bad");
     let target = dir.join("a-directory.svg");
@@ -688,6 +707,11 @@ fn loads_free_body_diagram_is_gillespie_2_3_and_2_4_to_scale() {
     force_is(&ps, "R_hz", rz);
     // ΣFx: the ground's total force drives the acceleration against drag and the pull.
     force_is(&ps, "F_x", m * ax + da + rx);
+    // The weight comes straight down with its head at the CG.
+    let wl = part(&ps, "force", "W").line.unwrap();
+    let cg = part(&ps, "marker", "CG").centre.unwrap();
+    close(part(&ps, "force", "W").direction_deg(), 90.0, 1e-3, "W points down");
+    assert!((wl[2] - cg[0]).hypot(wl[3] - cg[1]) < 0.02, "W's head at the CG");
     close(part(&ps, "force", "F_x").direction_deg(), 0.0, 1e-3, "F_x forward");
     close(part(&ps, "force", "D_A").direction_deg(), 180.0, 1e-3, "drag rearward");
     close(part(&ps, "force", "Ma").direction_deg(), 180.0, 1e-3, "inertia against a_x");
