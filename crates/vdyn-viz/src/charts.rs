@@ -363,6 +363,43 @@ mod tests {
     }
 
     #[test]
+    fn a_shallow_png_line_is_anti_aliased_with_even_ink() {
+        // A 2 px line rising 3 % across the plot, in the first palette colour (31, 95, 168): its
+        // coverage of a pixel is (b − r)/137 over any grey, so each column's sum is its ink.
+        let shallow = Chart {
+            caption: "c".into(),
+            x_label: "x [m]".into(),
+            y_label: "y [N]".into(),
+            series: vec![Series {
+                name: "s".into(),
+                points: vec![(0.0, 0.30), (1.0, 0.33)],
+                style: Style::Solid,
+            }],
+            y_range: Some((0.0, 1.0)),
+            x_range: Some((0.0, 1.0)),
+        };
+        let png = render_charts("T", &[shallow], 600, 400, ImageFormat::Png).unwrap();
+        let mut reader = png::Decoder::new(std::io::Cursor::new(png)).read_info().unwrap();
+        let mut buf = vec![0; reader.output_buffer_size()];
+        let info = reader.next_frame(&mut buf).unwrap();
+        let (w, h) = (info.width as usize, info.height as usize);
+        let cover = |i: usize, j: usize| {
+            let p = &buf[3 * (j * w + i)..3 * (j * w + i) + 3];
+            ((f64::from(p[2]) - f64::from(p[0])) / 137.0).clamp(0.0, 1.0)
+        };
+        let (mut partial, mut touched) = (0, 0);
+        for i in 150..450 {
+            let column: Vec<f64> = (0..h).map(|j| cover(i, j)).collect();
+            let ink: f64 = column.iter().sum();
+            assert!((ink - 2.0).abs() < 0.25, "column {i}: {ink} px of ink");
+            touched += column.iter().filter(|&&c| c > 0.02).count();
+            partial += column.iter().filter(|&&c| c > 0.02 && c < 0.98).count();
+        }
+        // Whole-pixel rasterizing leaves every pixel in or out; here most are in part.
+        assert!(partial * 2 > touched, "{partial} of {touched} line pixels in part");
+    }
+
+    #[test]
     fn svg_has_the_legend_and_png_is_a_png() {
         let svg =
             String::from_utf8(render_charts("T", &[chart()], 600, 400, ImageFormat::Svg).unwrap()).unwrap();

@@ -236,7 +236,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_shallow_line_covers_each_column_with_one_pixel_of_ink() {
+    fn a_shallow_line_covers_each_column_with_its_width_of_ink() {
         // A 2 px line rising 3 px over 100: in every column the coverage sums to its width, so
         // no column has a step of twice the ink (the stair-step of whole-pixel rasterizing).
         let (w, h) = (120u32, 20u32);
