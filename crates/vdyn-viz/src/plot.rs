@@ -21,7 +21,7 @@
 use crate::VizError;
 use crate::course::Course;
 use crate::run::{self, Run};
-use crate::smooth::{Overlay, PixelMap};
+use crate::smooth::{Overlay, PixelMap, Stroke};
 use crate::typeset::Typeset;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -729,27 +729,49 @@ where
             .draw()
             .map_err(draw_err)?;
         if let Some(c) = course {
-            for lane in &c.lane_boundaries {
+            if overlay.active {
+                // Anti-aliased as the path is, and under it.
+                let map = PixelMap::of(&chart, (x0, x1), (y0, y1));
+                for lane in &c.lane_boundaries {
+                    overlay.strokes.push(map.stroke(lane.iter().map(|p| (p.x, p.y)), LANE, 1.0));
+                }
+                let reference: Vec<[f64; 2]> =
+                    c.reference_path.iter().map(|p| map.point((p.x, p.y))).collect();
+                for dash in crate::smooth::dashes(&reference, 6.0, 4.0) {
+                    overlay.strokes.push(Stroke {
+                        points: dash,
+                        colour: REFERENCE,
+                        width: 1.2,
+                        clip: map.clip,
+                    });
+                }
+                for k in &c.cones {
+                    let colour = if k.hit { CONE_HIT } else { CONE };
+                    overlay.strokes.push(map.stroke([(k.x, k.y)], colour, 7.0));
+                }
+            } else {
+                for lane in &c.lane_boundaries {
+                    chart
+                        .draw_series(LineSeries::new(lane.iter().map(|p| (p.x, p.y)), LANE.stroke_width(1)))
+                        .map_err(draw_err)?;
+                }
+                if !c.reference_path.is_empty() {
+                    chart
+                        .draw_series(DashedLineSeries::new(
+                            c.reference_path.iter().map(|p| (p.x, p.y)),
+                            6,
+                            4,
+                            REFERENCE.stroke_width(1),
+                        ))
+                        .map_err(draw_err)?;
+                }
                 chart
-                    .draw_series(LineSeries::new(lane.iter().map(|p| (p.x, p.y)), LANE.stroke_width(1)))
+                    .draw_series(c.cones.iter().map(|p| {
+                        let colour = if p.hit { CONE_HIT } else { CONE };
+                        Circle::new((p.x, p.y), 3, colour.filled())
+                    }))
                     .map_err(draw_err)?;
             }
-            if !c.reference_path.is_empty() {
-                chart
-                    .draw_series(DashedLineSeries::new(
-                        c.reference_path.iter().map(|p| (p.x, p.y)),
-                        6,
-                        4,
-                        REFERENCE.stroke_width(1),
-                    ))
-                    .map_err(draw_err)?;
-            }
-            chart
-                .draw_series(c.cones.iter().map(|p| {
-                    let colour = if p.hit { CONE_HIT } else { CONE };
-                    Circle::new((p.x, p.y), 3, colour.filled())
-                }))
-                .map_err(draw_err)?;
         }
         let pts = envelope(x, y, usize::MAX / 4);
         let stride = (pts.len() / 4000).max(1);

@@ -184,6 +184,44 @@ pub(crate) fn fill(rgb: &mut [u8], w: u32, h: u32, points: &[[f64; 2]], colour: 
     }
 }
 
+/// The dashes of the polyline `points` [px]: `on` px drawn, `off` px left out, from its start.
+pub(crate) fn dashes(points: &[[f64; 2]], on: f64, off: f64) -> Vec<Vec<[f64; 2]>> {
+    let mut out: Vec<Vec<[f64; 2]>> = Vec::new();
+    let mut current: Vec<[f64; 2]> = Vec::new();
+    // Where along the dash pattern (of length on + off) the walk is.
+    let mut phase = 0.0_f64;
+    let period = (on + off).max(f64::MIN_POSITIVE);
+    for w in points.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let l = (b[0] - a[0]).hypot(b[1] - a[1]);
+        let at = |t: f64| {
+            [
+                a[0] + (b[0] - a[0]) * t / l.max(f64::MIN_POSITIVE),
+                a[1] + (b[1] - a[1]) * t / l.max(f64::MIN_POSITIVE),
+            ]
+        };
+        let mut t = 0.0;
+        while t < l {
+            let drawing = phase < on;
+            let step = if drawing { on - phase } else { period - phase }.min(l - t);
+            if drawing {
+                if current.is_empty() {
+                    current.push(at(t));
+                }
+                current.push(at(t + step));
+            } else if !current.is_empty() {
+                out.push(std::mem::take(&mut current));
+            }
+            t += step;
+            phase = (phase + step) % period;
+        }
+    }
+    if current.len() > 1 {
+        out.push(current);
+    }
+    out
+}
+
 /// The map from a chart's data coordinates to sub-pixel coordinates of its backend, the same
 /// affine map plotters rounds to whole pixels, and the chart's plotting area as the clip box.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -266,6 +304,15 @@ mod tests {
         assert_eq!(rgb[3 * (5 * w as usize + 6)], 0, "inside");
         let edge = rgb[3 * (5 * w as usize + 2)];
         assert!((55..=75).contains(&edge), "a three-quarters covered edge pixel: {edge}");
+    }
+
+    #[test]
+    fn dashes_follow_the_pattern_round_corners() {
+        // 6 on, 4 off along an L of 10 + 10 px: dashes [0, 6], [10, 16] (round the corner).
+        let d = dashes(&[[0.0, 0.0], [10.0, 0.0], [10.0, 10.0]], 6.0, 4.0);
+        assert_eq!(d.len(), 2);
+        assert_eq!(d[0], vec![[0.0, 0.0], [6.0, 0.0]]);
+        assert_eq!(d[1], vec![[10.0, 0.0], [10.0, 6.0]]);
     }
 
     #[test]
