@@ -401,6 +401,12 @@ fn runs_measured<T: Measurement>(c: &mut Criterion<T>, name: &str) {
     group.bench_function("mb_simulate_engine", |b| {
         b.iter(|| simulate(black_box(&mb), x0, &spec, G).expect("run").rows.len())
     });
+    let mb_parity = mb.clone().with_arithmetic(vdyn::models::Arithmetic::Parity);
+    group.bench_function("mb_parity", |b| b.iter(|| run_model(black_box(&mb_parity), x0, black_box(INPUT))));
+    // `std` with its default options (the tire works on non-zero slips through most of the run).
+    let std = SingleTrackDrift::new(&v).expect("std");
+    let x0 = std.init(&CORE).expect("init");
+    group.bench_function("std", |b| b.iter(|| run_model(black_box(&std), x0, black_box(INPUT))));
     group.finish();
 }
 
