@@ -6,8 +6,9 @@
 //! environment on every call, which stalls the tight RK4 dependency chain; this version has no
 //! branches on the argument, inlines, and overlaps with the surrounding arithmetic (a 10 s `st`
 //! run with the platform's `sincos` in its place measured 4 % slower on a Xeon). Called in
-//! isolation it is no faster than the platform's, so `mb` keeps the platform's `sin`, `cos` and
-//! `atan` and gains from the identity instead (`std` has only the parity arithmetic). It agrees
+//! isolation it is no faster than the platform's; `std` and `mb` evaluate theirs lane-wise
+//! (the crate-private `LaneWise`: [`crate::lanes`] over all the model's angles at once, and
+//! CommonRoad's tire for all wheels at once, [`crate::tire::pac2002::forces_lanes`]). It agrees
 //! with the platform's values to within 2 units in the last place, relative, near the zeros of
 //! sine and cosine too (the tests below measure a worst case of 1.04 ulp over dense grids), far
 //! inside the 10⁻¹² of the CommonRoad parity tests.
@@ -112,11 +113,6 @@ pub(crate) trait Elementary {
     fn atan(x: f64) -> f64 {
         x.atan()
     }
-    /// (sin x, cos x).
-    #[inline(always)]
-    fn sin_cos(x: f64) -> (f64, f64) {
-        x.sin_cos()
-    }
     /// sin x.
     #[inline(always)]
     fn sin(x: f64) -> f64 {
@@ -136,6 +132,17 @@ pub(crate) trait Elementary {
     #[inline(always)]
     fn square(x: f64) -> f64 {
         pow2(x)
+    }
+    /// atan of `N` arguments: [`Elementary::atan`] of each by default.
+    #[inline(always)]
+    fn atan_lanes<const N: usize>(x: [f64; N]) -> [f64; N] {
+        x.map(Self::atan)
+    }
+    /// (sin, cos) of `N` arguments: [`Elementary::sin`] and [`Elementary::cos`] of each by
+    /// default.
+    #[inline(always)]
+    fn sin_cos_lanes<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+        (x.map(Self::sin), x.map(Self::cos))
     }
 }
 
@@ -173,6 +180,45 @@ impl Elementary for Identities {
     }
 }
 
+/// [`Identities`] with vdyn's own elementary functions, lane-wise where a model evaluates several
+/// at once ([`crate::lanes::atan`], [`crate::lanes::sin_cos`]; a single argument takes the same
+/// kernels), so that a model's independent arctangents, sines and cosines share vector
+/// instructions: the fast arithmetic of `mb` and `std`, within 2 ulp of the platform's
+/// functions.
+pub(crate) struct LaneWise;
+
+impl Elementary for LaneWise {
+    const ARITHMETIC: crate::models::Arithmetic = crate::models::Arithmetic::Fast;
+    #[inline(always)]
+    fn atan(x: f64) -> f64 {
+        crate::lanes::atan([x])[0]
+    }
+    #[inline(always)]
+    fn sin(x: f64) -> f64 {
+        sin_cos(x).0
+    }
+    #[inline(always)]
+    fn cos(x: f64) -> f64 {
+        sin_cos(x).1
+    }
+    #[inline(always)]
+    fn cos_atan(x: f64) -> f64 {
+        cos_atan(x)
+    }
+    #[inline(always)]
+    fn square(x: f64) -> f64 {
+        x * x
+    }
+    #[inline(always)]
+    fn atan_lanes<const N: usize>(x: [f64; N]) -> [f64; N] {
+        crate::lanes::atan(x)
+    }
+    #[inline(always)]
+    fn sin_cos_lanes<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+        crate::lanes::sin_cos(x)
+    }
+}
+
 /// Method syntax for [`Elementary`] on `f64`, so that a model body reads like the published
 /// expressions: `x.atan_in::<E>()`.
 pub(crate) trait ElementaryExt {
@@ -182,8 +228,6 @@ pub(crate) trait ElementaryExt {
     fn sin_in<E: Elementary>(self) -> f64;
     /// cos.
     fn cos_in<E: Elementary>(self) -> f64;
-    /// (sin, cos).
-    fn sin_cos_in<E: Elementary>(self) -> (f64, f64);
     /// cos ∘ atan.
     fn cos_atan_in<E: Elementary>(self) -> f64;
 }
@@ -200,10 +244,6 @@ impl ElementaryExt for f64 {
     #[inline(always)]
     fn cos_in<E: Elementary>(self) -> f64 {
         E::cos(self)
-    }
-    #[inline(always)]
-    fn sin_cos_in<E: Elementary>(self) -> (f64, f64) {
-        E::sin_cos(self)
     }
     #[inline(always)]
     fn cos_atan_in<E: Elementary>(self) -> f64 {

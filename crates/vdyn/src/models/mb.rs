@@ -66,10 +66,14 @@
 //! the time and the state ([`crate::sim::SimError`]). CommonRoad's Python does the same or raises
 //! `ZeroDivisionError` (see `vdyn simulate` with `sine-with-dwell.toml` and `model = "mb"`).
 //!
-//! Arithmetic: by default ([`Arithmetic::Fast`]) the PAC2002 combined-slip weights evaluate
-//! cos(atan x) as 1/√(1 + x²), an identity (three `atan` and three `cos` fewer per wheel, about
-//! a sixth of the right-hand side); [`Arithmetic::Parity`] composes the two functions as
-//! CommonRoad does, bit for bit.
+//! Arithmetic: by default ([`Arithmetic::Fast`]) the four tires are evaluated together, lane by
+//! lane ([`TireModel::forces_xy_lanes`](crate::tire::TireModel::forces_xy_lanes); for CommonRoad's PAC2002
+//! [`crate::tire::pac2002::forces_lanes`], with cos(atan x) as 1/√(1 + x²) in the combined-slip
+//! weights), and so are the arctangents of the four slip angles and the body slip angle and the
+//! sines and cosines of the eight angles the equations take ([`crate::lanes`]): one vector kernel
+//! call for several arguments instead of one `libm` call each, within 2 ulp of the platform's
+//! values and 10⁻¹² of CommonRoad's derivative. [`Arithmetic::Parity`] calls the platform's
+//! functions one by one in CommonRoad's order, bit for bit.
 
 use super::constraints::InputLimits;
 use super::ks::{INPUT_ROLES, INPUTS, RELAX_TIME, STEER, X, Y, YAW, YAW_RATE, ks_cog, ks_cog_beta_yaw};
@@ -81,7 +85,7 @@ use super::{
     WithTires, need, need_group,
 };
 use crate::Vehicle;
-use crate::math::{Elementary, ElementaryExt, Identities, Platform};
+use crate::math::{Elementary, LaneWise, Platform};
 use crate::tire::{AnyTire, CommonRoadPac2002, TireModel};
 
 const fn s(name: &'static str, unit: &'static str, description: &'static str) -> Channel {
@@ -359,9 +363,11 @@ impl<T: TireModel> MultiBody<T> {
     }
 }
 
-/// atan(num/den), with den = 0 defined (±π/2, or 0 for 0/0) where CommonRoad raises.
-fn atan_ratio<E: Elementary>(num: f64, den: f64) -> f64 {
-    if den == 0.0 && num == 0.0 { 0.0 } else { E::atan(num / den) }
+/// num/den, the argument of a slip angle's arctangent, with den = 0 defined (±∞, so ±π/2 for
+/// the angle, or 0 for 0/0) where CommonRoad raises.
+#[inline(always)]
+fn ratio(num: f64, den: f64) -> f64 {
+    if den == 0.0 && num == 0.0 { 0.0 } else { num / den }
 }
 
 /// Slip ratio 1 − R_w ω / u_w, zero where CommonRoad divides by a zero wheel speed.
@@ -391,26 +397,34 @@ impl<T: TireModel> MultiBody<T> {
         };
         let low = w == 0.0;
         let grade = if phys { p.grade } else { Grade::LEVEL };
-        let beta = if low { 0.0 } else { (x[10] / x[3]).atan_in::<E>() };
+        // The arctangents of the four slip angles and the body slip angle, at once.
+        let nf = x[10] + p.a * x[5] - x[14] * (p.r_w - x[16]);
+        let nr = x[10] - p.b * x[5] - x[19] * (p.r_w - x[21]);
+        let atans = E::atan_lanes([
+            ratio(nf, x[3] + 0.5 * p.t_f * x[5]),
+            ratio(nf, x[3] - 0.5 * p.t_f * x[5]),
+            ratio(nr, x[3] + 0.5 * p.t_r * x[5]),
+            ratio(nr, x[3] - 0.5 * p.t_r * x[5]),
+            x[10] / x[3],
+            0.0,
+        ]);
+        let beta = if low { 0.0 } else { atans[4] };
         let vel = (E::square(x[3]) + E::square(x[10])).sqrt();
+        // The sines and cosines of every angle the equations take them of, at once.
+        let (sines, cosines) =
+            E::sin_cos_lanes([x[13], x[18], x[2], x[6], x[6] - x[13], x[6] - x[18], beta + x[4], x[4]]);
+        let [s_uf, s_ur, sd, sr, s_dpf, s_dpr, s_course, s_yaw] = sines;
+        let [c_uf, c_ur, cd, cr, c_dpf, c_dpr, c_course, c_yaw] = cosines;
 
         // Vertical tire forces.
-        let f_z_lf =
-            (x[16] + p.r_w * (x[13].cos_in::<E>() - 1.0) - 0.5 * p.t_f * x[13].sin_in::<E>()) * p.k_zt;
-        let f_z_rf =
-            (x[16] + p.r_w * (x[13].cos_in::<E>() - 1.0) + 0.5 * p.t_f * x[13].sin_in::<E>()) * p.k_zt;
-        let f_z_lr =
-            (x[21] + p.r_w * (x[18].cos_in::<E>() - 1.0) - 0.5 * p.t_r * x[18].sin_in::<E>()) * p.k_zt;
-        let f_z_rr =
-            (x[21] + p.r_w * (x[18].cos_in::<E>() - 1.0) + 0.5 * p.t_r * x[18].sin_in::<E>()) * p.k_zt;
+        let f_z_lf = (x[16] + p.r_w * (c_uf - 1.0) - 0.5 * p.t_f * s_uf) * p.k_zt;
+        let f_z_rf = (x[16] + p.r_w * (c_uf - 1.0) + 0.5 * p.t_f * s_uf) * p.k_zt;
+        let f_z_lr = (x[21] + p.r_w * (c_ur - 1.0) - 0.5 * p.t_r * s_ur) * p.k_zt;
+        let f_z_rr = (x[21] + p.r_w * (c_ur - 1.0) + 0.5 * p.t_r * s_ur) * p.k_zt;
 
         // Wheel longitudinal speeds, clipped at zero.
-        let u_w_lf = ((x[3] + 0.5 * p.t_f * x[5]) * x[2].cos_in::<E>()
-            + (x[10] + p.a * x[5]) * x[2].sin_in::<E>())
-        .max(0.0);
-        let u_w_rf = ((x[3] - 0.5 * p.t_f * x[5]) * x[2].cos_in::<E>()
-            + (x[10] + p.a * x[5]) * x[2].sin_in::<E>())
-        .max(0.0);
+        let u_w_lf = ((x[3] + 0.5 * p.t_f * x[5]) * cd + (x[10] + p.a * x[5]) * sd).max(0.0);
+        let u_w_rf = ((x[3] - 0.5 * p.t_f * x[5]) * cd + (x[10] + p.a * x[5]) * sd).max(0.0);
         let u_w_lr = (x[3] + 0.5 * p.t_r * x[5]).max(0.0);
         let u_w_rr = (x[3] - 0.5 * p.t_r * x[5]).max(0.0);
 
@@ -424,22 +438,12 @@ impl<T: TireModel> MultiBody<T> {
                 slip_ratio(p.r_w, x[26], u_w_rr),
             )
         };
-        let (alpha_lf, alpha_rf, alpha_lr, alpha_rr) = if low {
-            (0.0, 0.0, 0.0, 0.0)
-        } else {
-            let nf = x[10] + p.a * x[5] - x[14] * (p.r_w - x[16]);
-            let nr = x[10] - p.b * x[5] - x[19] * (p.r_w - x[21]);
-            (
-                atan_ratio::<E>(nf, x[3] + 0.5 * p.t_f * x[5]) - x[2],
-                atan_ratio::<E>(nf, x[3] - 0.5 * p.t_f * x[5]) - x[2],
-                atan_ratio::<E>(nr, x[3] + 0.5 * p.t_r * x[5]),
-                atan_ratio::<E>(nr, x[3] - 0.5 * p.t_r * x[5]),
-            )
-        };
+        let (alpha_lf, alpha_rf, alpha_lr, alpha_rr) =
+            if low { (0.0, 0.0, 0.0, 0.0) } else { (atans[0] - x[2], atans[1] - x[2], atans[2], atans[3]) };
 
         // Suspension deflections and their rates.
-        let zf = (p.h_s - p.r_w + x[16] - x[11]) / x[6].cos_in::<E>() - p.h_s + p.r_w + p.a * x[8];
-        let zr = (p.h_s - p.r_w + x[21] - x[11]) / x[6].cos_in::<E>() - p.h_s + p.r_w - p.b * x[8];
+        let zf = (p.h_s - p.r_w + x[16] - x[11]) / cr - p.h_s + p.r_w + p.a * x[8];
+        let zr = (p.h_s - p.r_w + x[21] - x[11]) / cr - p.h_s + p.r_w - p.b * x[8];
         let z_slf = zf + 0.5 * (x[6] - x[13]) * p.t_f;
         let z_srf = zf - 0.5 * (x[6] - x[13]) * p.t_f;
         let z_slr = zr + 0.5 * (x[6] - x[18]) * p.t_r;
@@ -458,11 +462,16 @@ impl<T: TireModel> MultiBody<T> {
         // Tire forces.
         // κ = −s: CommonRoad's slip is positive braking, the tire's positive driving. CommonRoad's
         // `LF`/`LR` wheels are the right ones (module docs).
+        // The four tires at once (lane by lane for CommonRoad's tire in the fast arithmetic).
         let [t_left_f, t_right_f, t_left_r, t_right_r] = &p.tires;
-        let (f_x_lf, f_y_lf) = t_right_f.forces_xy(f_z_lf, -s_lf, alpha_lf, gamma_lf, E::ARITHMETIC);
-        let (f_x_rf, f_y_rf) = t_left_f.forces_xy(f_z_rf, -s_rf, alpha_rf, gamma_rf, E::ARITHMETIC);
-        let (f_x_lr, f_y_lr) = t_right_r.forces_xy(f_z_lr, -s_lr, alpha_lr, gamma_lr, E::ARITHMETIC);
-        let (f_x_rr, f_y_rr) = t_left_r.forces_xy(f_z_rr, -s_rr, alpha_rr, gamma_rr, E::ARITHMETIC);
+        let ([f_x_lf, f_x_rf, f_x_lr, f_x_rr], [f_y_lf, f_y_rf, f_y_lr, f_y_rr]) = T::forces_xy_lanes(
+            [t_right_f, t_left_f, t_right_r, t_left_r],
+            [f_z_lf, f_z_rf, f_z_lr, f_z_rr],
+            [-s_lf, -s_rf, -s_lr, -s_rr],
+            [alpha_lf, alpha_rf, alpha_lr, alpha_rr],
+            [gamma_lf, gamma_rf, gamma_lr, gamma_rr],
+            E::ARITHMETIC,
+        );
 
         // In the physical low-speed band the tires supply the forces of the rolling vehicle
         // (blended in with the weight w), which the suspension and the roll axes then carry.
@@ -486,28 +495,20 @@ impl<T: TireModel> MultiBody<T> {
         // Compliant joint equations.
         let delta_z_f = p.h_s - p.r_w + x[16] - x[11];
         let delta_z_r = p.h_s - p.r_w + x[21] - x[11];
-        let delta_phi_f = x[6] - x[13];
-        let delta_phi_r = x[6] - x[18];
         let dot_delta_phi_f = x[7] - x[14];
         let dot_delta_phi_r = x[7] - x[19];
         let dot_delta_z_f = x[17] - x[12];
         let dot_delta_z_r = x[22] - x[12];
         let dot_delta_y_f = x[10] + p.a * x[5] - x[15];
         let dot_delta_y_r = x[10] - p.b * x[5] - x[20];
-        let delta_f = delta_z_f * x[6].sin_in::<E>()
-            - x[27] * x[6].cos_in::<E>()
-            - (p.h_raf - p.r_w) * delta_phi_f.sin_in::<E>();
-        let delta_r = delta_z_r * x[6].sin_in::<E>()
-            - x[28] * x[6].cos_in::<E>()
-            - (p.h_rar - p.r_w) * delta_phi_r.sin_in::<E>();
-        let dot_delta_f = (delta_z_f * x[6].cos_in::<E>() + x[27] * x[6].sin_in::<E>()) * x[7]
-            + dot_delta_z_f * x[6].sin_in::<E>()
-            - dot_delta_y_f * x[6].cos_in::<E>()
-            - (p.h_raf - p.r_w) * delta_phi_f.cos_in::<E>() * dot_delta_phi_f;
-        let dot_delta_r = (delta_z_r * x[6].cos_in::<E>() + x[28] * x[6].sin_in::<E>()) * x[7]
-            + dot_delta_z_r * x[6].sin_in::<E>()
-            - dot_delta_y_r * x[6].cos_in::<E>()
-            - (p.h_rar - p.r_w) * delta_phi_r.cos_in::<E>() * dot_delta_phi_r;
+        let delta_f = delta_z_f * sr - x[27] * cr - (p.h_raf - p.r_w) * s_dpf;
+        let delta_r = delta_z_r * sr - x[28] * cr - (p.h_rar - p.r_w) * s_dpr;
+        let dot_delta_f = (delta_z_f * cr + x[27] * sr) * x[7] + dot_delta_z_f * sr
+            - dot_delta_y_f * cr
+            - (p.h_raf - p.r_w) * c_dpf * dot_delta_phi_f;
+        let dot_delta_r = (delta_z_r * cr + x[28] * sr) * x[7] + dot_delta_z_r * sr
+            - dot_delta_y_r * cr
+            - (p.h_rar - p.r_w) * c_dpr * dot_delta_phi_r;
         let f_raf = delta_f * p.k_ras + dot_delta_f * p.k_rad;
         let f_rar = delta_r * p.k_ras + dot_delta_r * p.k_rad;
 
@@ -520,8 +521,6 @@ impl<T: TireModel> MultiBody<T> {
         let f_srr = static_r - z_srr * p.k_sr - dz_srr * p.k_sdr - (x[6] - x[18]) * p.k_tsr / p.t_r;
 
         // Sums of forces and moments.
-        let (sd, cd) = x[2].sin_cos_in::<E>();
-        let (sr, cr) = x[6].sin_cos_in::<E>();
         let sum_x = f_x_lr + f_x_rr + (f_x_lf + f_x_rf) * cd - (f_y_lf + f_y_rf) * sd;
         let sum_n = (f_y_lf + f_y_rf) * p.a * cd
             + (f_x_lf + f_x_rf) * p.a * sd
@@ -533,18 +532,18 @@ impl<T: TireModel> MultiBody<T> {
         let sum_l = 0.5 * f_slf * p.t_f + 0.5 * f_slr * p.t_r
             - 0.5 * f_srf * p.t_f
             - 0.5 * f_srr * p.t_r
-            - f_raf / cr * (p.h_s - x[11] - p.r_w + x[16] - (p.h_raf - p.r_w) * x[13].cos_in::<E>())
-            - f_rar / cr * (p.h_s - x[11] - p.r_w + x[21] - (p.h_rar - p.r_w) * x[18].cos_in::<E>());
+            - f_raf / cr * (p.h_s - x[11] - p.r_w + x[16] - (p.h_raf - p.r_w) * c_uf)
+            - f_rar / cr * (p.h_s - x[11] - p.r_w + x[21] - (p.h_rar - p.r_w) * c_ur);
         let sum_z_s = (f_slf + f_slr + f_srf + f_srr) * cr - (f_raf + f_rar) * sr;
         let sum_m_s = p.a * (f_slf + f_srf) - p.b * (f_slr + f_srr)
             + ((f_x_lf + f_x_rf) * cd - (f_y_lf + f_y_rf) * sd + f_x_lr + f_x_rr) * (p.h_s - x[11]);
         let sum_l_uf = 0.5 * f_srf * p.t_f - 0.5 * f_slf * p.t_f - f_raf * (p.h_raf - p.r_w)
-            + f_z_lf * (p.r_w * x[13].sin_in::<E>() + 0.5 * p.t_f * x[13].cos_in::<E>() - p.k_lt * f_y_lf)
-            - f_z_rf * (-p.r_w * x[13].sin_in::<E>() + 0.5 * p.t_f * x[13].cos_in::<E>() + p.k_lt * f_y_rf)
+            + f_z_lf * (p.r_w * s_uf + 0.5 * p.t_f * c_uf - p.k_lt * f_y_lf)
+            - f_z_rf * (-p.r_w * s_uf + 0.5 * p.t_f * c_uf + p.k_lt * f_y_rf)
             - ((f_y_lf + f_y_rf) * cd + (f_x_lf + f_x_rf) * sd) * (p.r_w - x[16]);
         let sum_l_ur = 0.5 * f_srr * p.t_r - 0.5 * f_slr * p.t_r - f_rar * (p.h_rar - p.r_w)
-            + f_z_lr * (p.r_w * x[18].sin_in::<E>() + 0.5 * p.t_r * x[18].cos_in::<E>() - p.k_lt * f_y_lr)
-            - f_z_rr * (-p.r_w * x[18].sin_in::<E>() + 0.5 * p.t_r * x[18].cos_in::<E>() + p.k_lt * f_y_rr)
+            + f_z_lr * (p.r_w * s_ur + 0.5 * p.t_r * c_ur - p.k_lt * f_y_lr)
+            - f_z_rr * (-p.r_w * s_ur + 0.5 * p.t_r * c_ur + p.k_lt * f_y_rr)
             - (f_y_lr + f_y_rr) * (p.r_w - x[21]);
         let sum_z_uf = f_z_lf + f_z_rf + f_raf * sr - (f_slf + f_srf) * cr;
         let sum_z_ur = f_z_lr + f_z_rr + f_rar * sr - (f_slr + f_srr) * cr;
@@ -553,8 +552,8 @@ impl<T: TireModel> MultiBody<T> {
 
         let mut f = [0.0; 29];
         if phys {
-            f[0] = (beta + x[4]).cos_in::<E>() * vel;
-            f[1] = (beta + x[4]).sin_in::<E>() * vel;
+            f[0] = c_course * vel;
+            f[1] = s_course * vel;
             f[2] = u[0];
             f[3] = 1.0 / p.m * sum_x + x[5] * x[10] - grade.along;
             f[4] = x[5];
@@ -566,8 +565,8 @@ impl<T: TireModel> MultiBody<T> {
             f[..5].copy_from_slice(&ks);
             f[5] = dd_psi;
         } else {
-            f[0] = (beta + x[4]).cos_in::<E>() * vel;
-            f[1] = (beta + x[4]).sin_in::<E>() * vel;
+            f[0] = c_course * vel;
+            f[1] = s_course * vel;
             f[2] = u[0];
             f[3] = 1.0 / p.m * sum_x + x[5] * x[10];
             f[4] = x[5];
@@ -612,7 +611,7 @@ impl<T: TireModel> MultiBody<T> {
             f[28] = dot_delta_y_r;
             if let Some(b) = &band {
                 // Body axes to earth, as CommonRoad's cos(β + ψ)·|v| for v_x > 0, at any v_x.
-                let (sy, cy) = x[4].sin_cos_in::<E>();
+                let (sy, cy) = (s_yaw, c_yaw);
                 f[0] = mix(f[0], x[3] * cy - x[10] * sy);
                 f[1] = mix(f[1], x[3] * sy + x[10] * cy);
                 for (k, rolling) in [
@@ -746,7 +745,7 @@ impl<T: TireModel> VehicleModel for MultiBody<T> {
     #[inline]
     fn derivative(&self, x: &[f64; 29], u: &[f64; 2]) -> [f64; 29] {
         match self.arithmetic {
-            Arithmetic::Fast => self.derivative_in::<Identities>(x, u),
+            Arithmetic::Fast => self.derivative_in::<LaneWise>(x, u),
             Arithmetic::Parity => self.derivative_in::<Platform>(x, u),
         }
     }
@@ -919,6 +918,78 @@ mod tests {
         assert!((loads.iter().sum::<f64>() - total).abs() < 1e-9 * total);
         let front = m.m_s * 9.81 * m.b / (m.a + m.b) + m.m_uf * 9.81;
         assert!((loads[0] + loads[1] - front).abs() < 1e-9 * front && (loads[0] - loads[1]).abs() < 1e-9);
+    }
+
+    /// CommonRoad's tire through the trait's default lane method: each wheel on its own, with
+    /// the scalar fast tire.
+    #[derive(Debug, Clone, PartialEq)]
+    struct OneByOne(CommonRoadPac2002);
+
+    impl TireModel for OneByOne {
+        fn name(&self) -> &'static str {
+            "one-by-one"
+        }
+        fn evaluate(&self, input: &crate::tire::TireInput) -> crate::tire::TireForces {
+            self.0.evaluate(input)
+        }
+        fn forces_xy(
+            &self,
+            fz: f64,
+            kappa: f64,
+            alpha: f64,
+            gamma: f64,
+            arithmetic: Arithmetic,
+        ) -> (f64, f64) {
+            self.0.forces_xy(fz, kappa, alpha, gamma, arithmetic)
+        }
+        fn mirrored(&self) -> Self {
+            self.clone()
+        }
+        fn friction(&self, fz: f64) -> Option<(f64, f64)> {
+            self.0.friction(fz)
+        }
+    }
+
+    /// The four tires lane by lane against the same tires one by one, in the fast arithmetic on
+    /// the states of a 5 s run into a turn under drive, every 0.5 s, to large slips:
+    /// the derivatives agree to 10⁻¹³ relative (on the scale of the largest component), and in
+    /// the parity arithmetic bit for bit.
+    #[test]
+    fn lane_tires_agree_with_the_tires_one_by_one() {
+        let v = Vehicle::preset("bmw-320i").unwrap();
+        let lanes = bmw();
+        let tire = CommonRoadPac2002::new(v.tire.clone().unwrap());
+        let one = MultiBody::with_tires(&v, OneByOne(tire.clone()), OneByOne(tire)).unwrap();
+        let u = [0.3, 2.0];
+        let mut x = lanes.init(&[0.0, 0.0, 0.0, 20.0, 0.0, 0.0, 0.0]).unwrap();
+        let h = 1e-3;
+        for step in 0..5_000 {
+            if step % 500 == 0 {
+                let (a, b) = (lanes.derivative(&x, &u), one.derivative(&x, &u));
+                let scale = b.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+                for (i, (a, b)) in a.iter().zip(&b).enumerate() {
+                    assert!(
+                        (a - b).abs() <= 1e-13 * scale,
+                        "t = {} s, component {i}: {a} vs {b}",
+                        step as f64 * h
+                    );
+                }
+                let pa = lanes.clone().with_arithmetic(Arithmetic::Parity).derivative(&x, &u);
+                let pb = one.clone().with_arithmetic(Arithmetic::Parity).derivative(&x, &u);
+                assert!(
+                    pa.iter().zip(&pb).all(|(a, b)| a.to_bits() == b.to_bits()),
+                    "t = {}",
+                    step as f64 * h
+                );
+            }
+            // Euler steps along the run are enough to reach turning, slipping states.
+            let f = lanes.derivative(&x, &u);
+            for (x, f) in x.iter_mut().zip(f) {
+                *x += h * f;
+            }
+        }
+        // Turning, and a driven wheel spinning far above rolling: large slips by the end.
+        assert!(x[5].abs() > 0.2 && x[23..27].iter().any(|w| w * lanes.r_w > 2.0 * x[3]), "{x:?}");
     }
 
     #[test]

@@ -189,6 +189,27 @@ pub trait TireModel: Send + Sync + std::fmt::Debug {
         (f.fx, f.fy)
     }
 
+    /// (F_x, F_y) [N] of `N` tires at once: lane `i` is [`TireModel::forces_xy`] of `tires[i]`
+    /// at `fz[i]`, `kappa[i]`, `alpha[i]` and `gamma[i]`. The vehicle models call this for all
+    /// their wheels (`mb`: 4, `std`: 2). The default evaluates the tires one by one, with the
+    /// same bits as `forces_xy`; CommonRoad's PAC2002 evaluates them lane by lane in the fast
+    /// arithmetic ([`pac2002::forces_lanes`]), which changes the last bits of the elementary
+    /// functions only.
+    #[inline]
+    fn forces_xy_lanes<const N: usize>(
+        tires: [&Self; N],
+        fz: [f64; N],
+        kappa: [f64; N],
+        alpha: [f64; N],
+        gamma: [f64; N],
+        arithmetic: Arithmetic,
+    ) -> ([f64; N], [f64; N])
+    where
+        Self: Sized,
+    {
+        per_tire(tires, fz, kappa, alpha, gamma, arithmetic)
+    }
+
     /// The tire as mounted on the other side of the vehicle: F_y(α, γ) → −F_y(−α, −γ), with M_x
     /// and M_z mirrored the same way. Symmetric models return themselves.
     fn mirrored(&self) -> Self
@@ -216,6 +237,23 @@ pub trait TireModel: Send + Sync + std::fmt::Debug {
         let f = |a: f64| self.evaluate(&TireInput::new(fz, 0.0, a)).fy;
         -(f(h) - f(-h)) / (2.0 * h)
     }
+}
+
+/// [`TireModel::forces_xy`] of each tire in turn: the default of [`TireModel::forces_xy_lanes`].
+#[inline(always)]
+fn per_tire<T: TireModel, const N: usize>(
+    tires: [&T; N],
+    fz: [f64; N],
+    kappa: [f64; N],
+    alpha: [f64; N],
+    gamma: [f64; N],
+    arithmetic: Arithmetic,
+) -> ([f64; N], [f64; N]) {
+    let (mut fx, mut fy) = ([0.0; N], [0.0; N]);
+    for i in 0..N {
+        (fx[i], fy[i]) = tires[i].forces_xy(fz[i], kappa[i], alpha[i], gamma[i], arithmetic);
+    }
+    (fx, fy)
 }
 
 /// Any tire model, for run-time choice without dynamic dispatch (a `match` per call).
@@ -263,6 +301,31 @@ impl TireModel for AnyTire {
     #[inline]
     fn forces_xy(&self, fz: f64, kappa: f64, alpha: f64, gamma: f64, arithmetic: Arithmetic) -> (f64, f64) {
         each_tire!(self, t => t.forces_xy(fz, kappa, alpha, gamma, arithmetic))
+    }
+    /// All of them CommonRoad's PAC2002: its lane-wise evaluation, the same bits as the
+    /// monomorphised [`CommonRoadPac2002`]; otherwise tire by tire.
+    #[inline]
+    fn forces_xy_lanes<const N: usize>(
+        tires: [&Self; N],
+        fz: [f64; N],
+        kappa: [f64; N],
+        alpha: [f64; N],
+        gamma: [f64; N],
+        arithmetic: Arithmetic,
+    ) -> ([f64; N], [f64; N]) {
+        if N > 0
+            && let AnyTire::CommonRoad(first) = tires[0]
+        {
+            let mut commonroad = [first; N];
+            for (slot, tire) in commonroad.iter_mut().zip(tires) {
+                match tire {
+                    AnyTire::CommonRoad(t) => *slot = t,
+                    _ => return per_tire(tires, fz, kappa, alpha, gamma, arithmetic),
+                }
+            }
+            return CommonRoadPac2002::forces_xy_lanes(commonroad, fz, kappa, alpha, gamma, arithmetic);
+        }
+        per_tire(tires, fz, kappa, alpha, gamma, arithmetic)
     }
     fn mirrored(&self) -> Self {
         match self {

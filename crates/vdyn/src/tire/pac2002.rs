@@ -34,6 +34,14 @@
 //!
 //! Signs: see [`super`]. `sign(0) = 0`, so a zero camber has no lateral shift.
 //!
+//! # Lanes
+//!
+//! [`forces_lanes`] evaluates the tire for `N` operating points at once (`[f64; N]` per input,
+//! coefficients shared or per lane, [`LaneCoefficients`]), with vdyn's lane-wise elementary
+//! functions: the fast arithmetic of `mb` (four wheels) and `std` (two axles), and the tire a
+//! batch of vehicles can evaluate lane by lane. It matches the scalar fast tire to a few ulp of
+//! the peak force (tested), and a lane's bits do not depend on `N` or the lane's position.
+//!
 //! Zero load: CommonRoad divides by D = μ F_z and raises `ZeroDivisionError` at F_z = 0; vdyn
 //! returns zero force there instead. Negative loads (a lifted wheel in `mb`) are passed through
 //! as CommonRoad does; a caller that wants physical forces must clip the load first.
@@ -188,6 +196,201 @@ pub(crate) fn lateral_combined_in<E: Elementary>(
         + s_vyk
 }
 
+/// Where the lane-wise tire ([`forces_lanes`]) takes its coefficients from: one set shared by
+/// every lane (`&Pac2002Coefficients`: the same tire on every wheel, or one vehicle type in a
+/// batch), or one set per lane (`[&Pac2002Coefficients; N]`: different tires front and rear, or
+/// different vehicles in a batch). A shared set is read once and broadcast; per-lane sets are
+/// gathered, one load per lane and coefficient.
+pub trait LaneCoefficients<const N: usize>: Copy {
+    /// The coefficient that `field` picks, in each lane.
+    fn lane(self, field: impl Fn(&Pac2002Coefficients) -> f64) -> [f64; N];
+}
+
+impl<const N: usize> LaneCoefficients<N> for &Pac2002Coefficients {
+    #[inline(always)]
+    fn lane(self, field: impl Fn(&Pac2002Coefficients) -> f64) -> [f64; N] {
+        [field(self); N]
+    }
+}
+
+impl<const N: usize> LaneCoefficients<N> for [&Pac2002Coefficients; N] {
+    #[inline(always)]
+    fn lane(self, field: impl Fn(&Pac2002Coefficients) -> f64) -> [f64; N] {
+        self.map(field)
+    }
+}
+
+/// `f` applied lane by lane to one array.
+#[inline(always)]
+fn each<const N: usize>(a: [f64; N], f: impl Fn(f64) -> f64) -> [f64; N] {
+    a.map(f)
+}
+
+/// `f` applied lane by lane to two arrays.
+#[inline(always)]
+fn each2<const N: usize>(a: [f64; N], b: [f64; N], f: impl Fn(f64, f64) -> f64) -> [f64; N] {
+    std::array::from_fn(|i| f(a[i], b[i]))
+}
+
+/// `f` applied lane by lane to three arrays.
+#[inline(always)]
+fn each3<const N: usize>(
+    a: [f64; N],
+    b: [f64; N],
+    c: [f64; N],
+    f: impl Fn(f64, f64, f64) -> f64,
+) -> [f64; N] {
+    std::array::from_fn(|i| f(a[i], b[i], c[i]))
+}
+
+/// The Magic Formula's inner argument B x − E (B x − atan(B x)) from `bx` = B x and its
+/// arctangent `atan_bx`, lane by lane.
+#[inline(always)]
+fn inner<const N: usize>(bx: [f64; N], atan_bx: [f64; N], e: [f64; N]) -> [f64; N] {
+    each3(bx, atan_bx, e, |bx, a, e| bx - e * (bx - a))
+}
+
+/// CommonRoad's PAC2002 tire ([`CommonRoadPac2002`]) of `N` tires at once, lane by lane: lane
+/// `i` is the tire with the coefficients `p` give it ([`LaneCoefficients`]: one shared set, or
+/// one per lane) at normal load `fz[i]` [N], slip ratio `kappa[i]` [-] (ISO-W, positive driving;
+/// CommonRoad's s = −κ), slip angle `alpha[i]` [rad] and camber `gamma[i]` [rad]; it returns
+/// (F_x, F_y) [N], ISO-W, with CommonRoad's combined slip. The equations are those of
+/// [`longitudinal`], [`lateral`], [`longitudinal_combined`] and [`lateral_combined`] (Pacejka,
+/// *Tire and Vehicle Dynamics*, 2nd ed., 2006, Sec. 4.3.2, as CommonRoad 3.0.2's `tire_model.py`
+/// simplifies them):
+///
+/// - F_x0 = D_x sin(C_x atan(B_x κ_x − E_x (B_x κ_x − atan(B_x κ_x))) + S_vx),
+/// - F_y0 = D_y sin(C_y atan(B_y α_y − E_y (B_y α_y − atan(B_y α_y)))) + S_vy,
+/// - F_x = G_xα F_x0, F_y = G_yκ F_y0 + S_vyκ,
+///
+/// in the fast arithmetic ([`crate::models::Arithmetic::Fast`]): cos(atan x) as 1/√(1 + x²) in
+/// the combined-slip weights B_xα and B_yκ and in S_vyκ, squares as products, and the 13
+/// arctangents and 7 sines and cosines of each tire as [`crate::lanes::atan`] and
+/// [`crate::lanes::sin_cos`] over the `N` lanes instead of the platform's functions (within
+/// 2 ulp of them). Otherwise the operations are those of the scalar fast tire
+/// ([`TireModel::forces_xy`] with [`crate::models::Arithmetic::Fast`]) in the same order, so
+/// that the two differ by the elementary functions' last bits only (the tests bound the
+/// difference). A lane's result depends on its own inputs and coefficients only, never on its
+/// neighbours or its position, and it is the same bits at every dispatch level (no fused
+/// multiply-adds). Zero load gives zero force, as [`longitudinal`] and [`lateral`]; the parity
+/// arithmetic has no lane-wise form (it calls the platform's functions, tire by tire).
+///
+/// `N` is any lane count: 4 for the wheels of `mb`, 2 for the axles of `std`, or a batch of
+/// vehicles (8 lanes fill an AVX-512 register; the baseline x86-64 holds 2 per SSE2 register).
+/// Allocation-free; inline it into a loop compiled for the target (`multiversion`) to get its
+/// vector instructions.
+///
+/// ```
+/// use vdyn::tire::pac2002::forces_lanes;
+/// use vdyn::tire::{CommonRoadPac2002, TireModel};
+/// use vdyn::models::Arithmetic;
+/// let p = vdyn::Vehicle::preset("bmw-320i")?.tire.expect("a [tire]");
+/// let (fx, fy) = forces_lanes(&p, [4000.0, 3500.0], [0.05, -0.02], [0.03, -0.08], [0.0, 0.01]);
+/// let one = CommonRoadPac2002::new(p.clone()).forces_xy(3500.0, -0.02, -0.08, 0.01, Arithmetic::Fast);
+/// assert!((fx[1] - one.0).abs() < 1e-9 && (fy[1] - one.1).abs() < 1e-9);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[inline(always)]
+pub fn forces_lanes<const N: usize, C: LaneCoefficients<N>>(
+    p: C,
+    fz: [f64; N],
+    kappa: [f64; N],
+    alpha: [f64; N],
+    gamma: [f64; N],
+) -> ([f64; N], [f64; N]) {
+    use crate::lanes;
+    macro_rules! c {
+        ($field:ident) => {
+            p.lane(|c| c.$field)
+        };
+    }
+    let s = each(kappa, |k| -k);
+    let zero_load = fz.map(|fz| fz == 0.0);
+
+    // Pure longitudinal slip (`longitudinal_in`).
+    let kappa_x = each2(kappa, c!(p_hx1), |k, h| k + h);
+    let s_vx = each2(fz, c!(p_vx1), |fz, v| fz * v);
+    let mu_x = each3(c!(p_dx1), c!(p_dx3), gamma, |d1, d3, g| d1 * (1.0 - d3 * (g * g)));
+    let c_x = c!(p_cx1);
+    let d_x = each2(mu_x, fz, |m, fz| m * fz);
+    let k_x = each2(fz, c!(p_kx1), |fz, k| fz * k);
+    let b_x = each3(k_x, c_x, d_x, |k, c, d| k / (c * d));
+    let bk_x = each2(b_x, kappa_x, |b, k| b * k);
+
+    // Pure lateral slip (`lateral_in`).
+    let sgn = gamma.map(|g| {
+        if g > 0.0 {
+            1.0
+        } else if g < 0.0 {
+            -1.0
+        } else {
+            0.0
+        }
+    });
+    let h3 = each2(c!(p_hy3), gamma, |h3, g| h3 * g.abs());
+    let s_hy = each3(sgn, c!(p_hy1), h3, |s, h1, h3| s * (h1 + h3));
+    let vy = each3(c!(p_vy1), c!(p_vy3), gamma, |v1, v3, g| v1 + v3 * g.abs());
+    let s_vy = each3(sgn, fz, vy, |s, fz, v| s * fz * v);
+    let alpha_y = each2(alpha, s_hy, |a, h| a + h);
+    let mu_y = each3(c!(p_dy1), c!(p_dy3), gamma, |d1, d3, g| d1 * (1.0 - d3 * (g * g)));
+    let c_y = c!(p_cy1);
+    let d_y = each2(mu_y, fz, |m, fz| m * fz);
+    let k_y = each2(fz, c!(p_ky1), |fz, k| fz * k);
+    let b_y = each3(k_y, c_y, d_y, |k, c, d| k / (c * d));
+    let ba_y = each2(b_y, alpha_y, |b, a| b * a);
+
+    // Combined slip, longitudinal (`longitudinal_combined_in`).
+    let s_hxa = c!(r_hx1);
+    let alpha_s = each2(alpha, s_hxa, |a, h| a + h);
+    let b_xa = each3(c!(r_bx1), c!(r_bx2), s, |b1, b2, s| b1 * crate::math::cos_atan(b2 * s));
+    let b0_xa = each2(b_xa, s_hxa, |b, h| b * h);
+    let ba_xa = each2(b_xa, alpha_s, |b, a| b * a);
+
+    // Combined slip, lateral (`lateral_combined_in`).
+    let s_hyk = c!(r_hy1);
+    let kappa_s = each2(s, s_hyk, |s, h| s + h);
+    let shifted_alpha = each2(alpha, c!(r_by3), |a, b3| a - b3);
+    let b_yk = each3(c!(r_by1), c!(r_by2), shifted_alpha, |b1, b2, a| b1 * crate::math::cos_atan(b2 * a));
+    let b0_yk = each2(b_yk, s_hyk, |b, h| b * h);
+    let bk_yk = each2(b_yk, kappa_s, |b, k| b * k);
+    let vy6_s = each2(c!(r_vy6), s, |v, s| v * s);
+
+    // The seven inner arctangents, then the six outer ones.
+    let (a_x, a_y) = (lanes::atan(bk_x), lanes::atan(ba_y));
+    let (a0_xa, a_xa) = (lanes::atan(b0_xa), lanes::atan(ba_xa));
+    let (a0_yk, a_yk) = (lanes::atan(b0_yk), lanes::atan(bk_yk));
+    let a_vy6 = lanes::atan(vy6_s);
+    let (e_x, e_y, e_xa, e_yk) = (c!(p_ex1), c!(p_ey1), c!(r_ex1), c!(r_ey1));
+    let (c_xa, c_yk) = (c!(r_cx1), c!(r_cy1));
+    let o_x = lanes::atan(inner(bk_x, a_x, e_x));
+    let o_y = lanes::atan(inner(ba_y, a_y, e_y));
+    let o0_xa = lanes::atan(inner(b0_xa, a0_xa, e_xa));
+    let o_xa = lanes::atan(inner(ba_xa, a_xa, e_xa));
+    let o0_yk = lanes::atan(inner(b0_yk, a0_yk, e_yk));
+    let o_yk = lanes::atan(inner(bk_yk, a_yk, e_yk));
+
+    // The sines and cosines.
+    let sin_x = lanes::sin(each3(c_x, o_x, s_vx, |c, o, v| c * o + v));
+    let sin_y = lanes::sin(each2(c_y, o_y, |c, o| c * o));
+    let cos0_xa = lanes::cos(each2(c_xa, o0_xa, |c, o| c * o));
+    let cos_xa = lanes::cos(each2(c_xa, o_xa, |c, o| c * o));
+    let cos0_yk = lanes::cos(each2(c_yk, o0_yk, |c, o| c * o));
+    let cos_yk = lanes::cos(each2(c_yk, o_yk, |c, o| c * o));
+    let sin_vy = lanes::sin(each2(c!(r_vy5), a_vy6, |v, a| v * a));
+
+    // The forces; a zero load has none.
+    let f0x: [f64; N] = std::array::from_fn(|i| if zero_load[i] { 0.0 } else { d_x[i] * sin_x[i] });
+    let f0y: [f64; N] = std::array::from_fn(|i| if zero_load[i] { 0.0 } else { d_y[i] * sin_y[i] + s_vy[i] });
+    let fx = each3(f0x, cos0_xa, cos_xa, |f, c0, c| f / c0 * c);
+    let (r_vy1, r_vy3, r_vy4) = (c!(r_vy1), c!(r_vy3), c!(r_vy4));
+    let fy = std::array::from_fn(|i| {
+        let d_vyk =
+            mu_y[i] * fz[i] * (r_vy1[i] + r_vy3[i] * gamma[i]) * crate::math::cos_atan(r_vy4[i] * alpha[i]);
+        f0y[i] / cos0_yk[i] * cos_yk[i] + d_vyk * sin_vy[i]
+    });
+    (fx, fy)
+}
+
 /// Which PAC2002 equations to evaluate (see the module docs for the differences).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -257,6 +460,29 @@ impl TireModel for CommonRoadPac2002 {
         match arithmetic {
             Arithmetic::Fast => self.forces_in::<Identities>(fz, kappa, alpha, gamma),
             Arithmetic::Parity => self.forces_in::<Platform>(fz, kappa, alpha, gamma),
+        }
+    }
+
+    /// The fast arithmetic lane by lane ([`forces_lanes`], each lane with its own tire's
+    /// coefficients); the parity arithmetic tire by tire with the platform's functions.
+    #[inline(always)]
+    fn forces_xy_lanes<const N: usize>(
+        tires: [&Self; N],
+        fz: [f64; N],
+        kappa: [f64; N],
+        alpha: [f64; N],
+        gamma: [f64; N],
+        arithmetic: Arithmetic,
+    ) -> ([f64; N], [f64; N]) {
+        match arithmetic {
+            Arithmetic::Fast => forces_lanes(tires.map(|t| &t.coefficients), fz, kappa, alpha, gamma),
+            Arithmetic::Parity => {
+                let (mut fx, mut fy) = ([0.0; N], [0.0; N]);
+                for i in 0..N {
+                    (fx[i], fy[i]) = tires[i].forces_in::<Platform>(fz[i], kappa[i], alpha[i], gamma[i]);
+                }
+                (fx, fy)
+            }
         }
     }
 
@@ -421,5 +647,137 @@ mod tests {
         assert!((fy_small - f0y).abs() < 0.01 * f0y.abs(), "{fy_small} vs {f0y}");
         let fy_slip = lateral_combined(0.2, 0.05, 0.0, mu_y, fz, f0y, &p);
         assert!(fy_slip.abs() < 0.6 * f0y.abs(), "{fy_slip} vs {f0y}");
+    }
+
+    /// The distance of the lane-wise force `lane` from the scalar fast tire's `scalar`, in units
+    /// of the last place of the tire's peak force μ |F_z| (the scale of every term of the
+    /// formula, so that a force near a zero crossing is judged on that scale, not on its own).
+    fn ulps_of_peak(lane: f64, scalar: f64, fz: f64, p: &Pac2002Coefficients) -> f64 {
+        let peak = p.p_dx1.abs().max(p.p_dy1.abs()) * fz.abs();
+        (lane - scalar).abs() / (f64::EPSILON * peak.max(f64::MIN_POSITIVE))
+    }
+
+    /// The bound of the lane-wise tire against the scalar one, in ulp of the peak force: what
+    /// the elementary functions' last bits (lane-wise within 2 ulp of the platform's) can move
+    /// through the formula; the worst measured over the large sample below is 2.8 ulp.
+    const LANE_ULPS_OF_PEAK: f64 = 8.0;
+
+    fn scalar_fast(p: &Pac2002Coefficients, fz: f64, kappa: f64, alpha: f64, gamma: f64) -> (f64, f64) {
+        CommonRoadPac2002::new(p.clone()).forces_xy(fz, kappa, alpha, gamma, Arithmetic::Fast)
+    }
+
+    proptest::proptest! {
+        /// Four tires lane by lane against the scalar fast tire, each wheel on its own: loads
+        /// from lifted (negative) to three times the static load, slip ratios from locked to
+        /// spinning, slip angles to ±1 rad, camber to ±0.15 rad.
+        #[test]
+        fn lane_tire_matches_the_scalar_tire_per_wheel(
+            fz in proptest::array::uniform4(-2000.0..12_000.0_f64),
+            kappa in proptest::array::uniform4(-1.0..1.0_f64),
+            alpha in proptest::array::uniform4(-1.0..1.0_f64),
+            gamma in proptest::array::uniform4(-0.15..0.15_f64),
+        ) {
+            let p = tire();
+            let (fx, fy) = forces_lanes(&p, fz, kappa, alpha, gamma);
+            for i in 0..4 {
+                let (sx, sy) = scalar_fast(&p, fz[i], kappa[i], alpha[i], gamma[i]);
+                let (ex, ey) = (ulps_of_peak(fx[i], sx, fz[i], &p), ulps_of_peak(fy[i], sy, fz[i], &p));
+                proptest::prop_assert!(
+                    ex <= LANE_ULPS_OF_PEAK && ey <= LANE_ULPS_OF_PEAK,
+                    "wheel {}: F_x {} vs {} ({} ulp), F_y {} vs {} ({} ulp)", i, fx[i], sx, ex, fy[i], sy, ey
+                );
+            }
+        }
+    }
+
+    /// A seeded sample much larger than proptest's, for the worst case the bound is set from;
+    /// it also covers zero load (no force, as the scalar tire) and zero camber (no shift).
+    #[test]
+    fn lane_tire_worst_case_over_a_large_sample() {
+        let p = tire();
+        let mut state = 0x2545_F491_4F6C_DD1D_u64;
+        let mut unit = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut worst = 0.0_f64;
+        for n in 0..50_000 {
+            let fz: [f64; 4] = std::array::from_fn(|_| -2000.0 + 14_000.0 * unit());
+            let kappa: [f64; 4] = std::array::from_fn(|_| 2.0 * unit() - 1.0);
+            let alpha: [f64; 4] = std::array::from_fn(|_| 2.0 * unit() - 1.0);
+            let mut gamma: [f64; 4] = std::array::from_fn(|_| 0.3 * unit() - 0.15);
+            let mut fz = fz;
+            if n % 7 == 0 {
+                fz[n % 4] = 0.0;
+                gamma[(n + 1) % 4] = 0.0;
+            }
+            let (fx, fy) = forces_lanes(&p, fz, kappa, alpha, gamma);
+            for i in 0..4 {
+                let (sx, sy) = scalar_fast(&p, fz[i], kappa[i], alpha[i], gamma[i]);
+                if fz[i] == 0.0 {
+                    assert!(fx[i] == 0.0 && fy[i] == 0.0 && sx == 0.0 && sy == 0.0, "{fx:?} {fy:?}");
+                    continue;
+                }
+                let e = ulps_of_peak(fx[i], sx, fz[i], &p).max(ulps_of_peak(fy[i], sy, fz[i], &p));
+                assert!(e <= LANE_ULPS_OF_PEAK, "{:?}: {e} ulp", (fz[i], kappa[i], alpha[i], gamma[i]));
+                worst = worst.max(e);
+            }
+        }
+        eprintln!("lane-wise PAC2002 against the scalar fast tire: worst {worst} ulp of the peak force");
+    }
+
+    /// A lane's forces do not depend on the lane count, the lane's position, its neighbours or
+    /// whether the coefficients are shared or per lane: the same bits in every arrangement.
+    #[test]
+    fn lane_tire_bits_do_not_depend_on_the_arrangement() {
+        let p = tire();
+        let mut q = tire();
+        q.p_dy1 *= 0.8;
+        q.p_kx1 *= 1.2;
+        q.r_vy5 = 2.0;
+        let points = [
+            (4000.0, 0.05, 0.03, 0.01),
+            (3000.0, -0.2, -0.3, -0.05),
+            (0.0, 0.1, 0.1, 0.0),
+            (-500.0, 0.9, 0.7, 0.1),
+        ];
+        let one = |c: &Pac2002Coefficients, (fz, k, a, g): (f64, f64, f64, f64)| {
+            let (fx, fy) = forces_lanes(c, [fz], [k], [a], [g]);
+            (fx[0].to_bits(), fy[0].to_bits())
+        };
+        let fz = points.map(|p| p.0);
+        let kappa = points.map(|p| p.1);
+        let alpha = points.map(|p| p.2);
+        let gamma = points.map(|p| p.3);
+        let (fx, fy) = forces_lanes([&p, &q, &p, &q], fz, kappa, alpha, gamma);
+        for i in 0..4 {
+            let c = if i % 2 == 0 { &p } else { &q };
+            assert_eq!((fx[i].to_bits(), fy[i].to_bits()), one(c, points[i]), "lane {i}");
+            // Eight lanes, the point in every position among other points.
+            for pos in 0..8 {
+                let pick = |j: usize| points[if j == pos { i } else { (j + 1) % 4 }];
+                let (fx8, fy8) = forces_lanes(
+                    c,
+                    std::array::from_fn::<_, 8, _>(|j| pick(j).0),
+                    std::array::from_fn(|j| pick(j).1),
+                    std::array::from_fn(|j| pick(j).2),
+                    std::array::from_fn(|j| pick(j).3),
+                );
+                assert_eq!((fx8[pos].to_bits(), fy8[pos].to_bits()), one(c, points[i]), "lane {i} at {pos}");
+            }
+        }
+        // The trait's lane method: the fast arithmetic lane-wise, the parity one tire by tire
+        // with the platform's functions, bit for bit.
+        let tires = [CommonRoadPac2002::new(p.clone()), CommonRoadPac2002::new(q.clone())];
+        let refs = [&tires[0], &tires[1], &tires[0], &tires[1]];
+        let fast = CommonRoadPac2002::forces_xy_lanes(refs, fz, kappa, alpha, gamma, Arithmetic::Fast);
+        assert_eq!(fast, (fx, fy));
+        let parity = CommonRoadPac2002::forces_xy_lanes(refs, fz, kappa, alpha, gamma, Arithmetic::Parity);
+        for i in 0..4 {
+            let want = refs[i].forces_xy(fz[i], kappa[i], alpha[i], gamma[i], Arithmetic::Parity);
+            assert_eq!((parity.0[i].to_bits(), parity.1[i].to_bits()), (want.0.to_bits(), want.1.to_bits()));
+        }
     }
 }
