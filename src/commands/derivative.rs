@@ -43,7 +43,7 @@ pub struct DerivativeArgs {
     /// The input, comma-separated in the model's order (CommonRoad models: steer_rate,accel).
     #[arg(long, allow_hyphen_values = true)]
     input: String,
-    /// Arithmetic of st and mb: fast (default) or parity (CommonRoad's rounding, bit for bit).
+    /// Arithmetic of st, std and mb: fast (default) or parity (CommonRoad's rounding, bit for bit).
     #[arg(long, default_value = "fast")]
     arithmetic: String,
     /// Standstill, gear, grade.

@@ -89,7 +89,7 @@ pub struct RunFlags {
     /// Integrator: rk4 (default), dopri5 or euler.
     #[arg(long)]
     pub integrator: Option<String>,
-    /// Arithmetic of st and mb: fast (default) or parity (CommonRoad's rounding, bit for bit).
+    /// Arithmetic of st, std and mb: fast (default) or parity (CommonRoad's rounding, bit for bit).
     #[arg(long)]
     pub arithmetic: Option<String>,
     /// Record one row every N steps (default 1: every step).

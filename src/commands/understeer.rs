@@ -47,7 +47,7 @@ pub struct UndersteerArgs {
     /// Simulated time per speed for the run to settle.
     #[arg(long, allow_hyphen_values = true, default_value = "20s")]
     settle: String,
-    /// Arithmetic of st and mb: fast (default) or parity (CommonRoad's rounding, bit for bit).
+    /// Arithmetic of st, std and mb: fast (default) or parity (CommonRoad's rounding, bit for bit).
     #[arg(long, default_value = "fast")]
     arithmetic: String,
     /// Standstill, gear, grade.

@@ -271,7 +271,7 @@ mod tests {
     #[test]
     fn commonroad_behaviour_is_parity() {
         let bmw = Vehicle::preset("bmw-320i").unwrap();
-        for kind in [ModelKind::St, ModelKind::Mb] {
+        for kind in [ModelKind::St, ModelKind::Std, ModelKind::Mb] {
             assert_eq!(AnyModel::new(kind, &bmw).unwrap().arithmetic(), Arithmetic::Fast);
             assert_eq!(AnyModel::commonroad(kind, &bmw).unwrap().arithmetic(), Arithmetic::Parity);
         }

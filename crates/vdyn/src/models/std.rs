@@ -42,6 +42,16 @@
 //!
 //! The band keeps the dynamic equations away from the speeds where the wheel-spin mode on the
 //! tire's slip stiffness is stiff (λ ≈ −R_w² C_κ/(I_w u), about −9000/u 1/s for the BMW).
+//!
+//! # Arithmetic
+//!
+//! By default ([`Arithmetic::Fast`]) the two axle tires are evaluated together, lane by lane
+//! ([`TireModel::forces_xy_lanes`](crate::tire::TireModel::forces_xy_lanes); CommonRoad's PAC2002 through
+//! [`crate::tire::pac2002::forces_lanes`]), and so are the two slip angles' arctangents and the
+//! sines and cosines of β, δ, δ − β and β + ψ ([`crate::lanes`]): within 2 ulp of the platform's
+//! functions and 10⁻¹² of CommonRoad's derivative. [`Arithmetic::Parity`] calls the platform's
+//! functions one by one, CommonRoad's package bit for bit. [`DriftVariant::Published2020`](crate::models::std_drift::DriftVariant::Published2020) is
+//! always evaluated in the parity arithmetic.
 
 use super::constraints::InputLimits;
 use super::ks::{
@@ -54,6 +64,7 @@ use super::{
     WithTires, need, need_group,
 };
 use crate::Vehicle;
+use crate::math::{Elementary, LaneWise, Platform};
 use crate::tire::{AnyTire, CommonRoadPac2002, TireModel};
 
 /// The description of `std`.
@@ -141,6 +152,9 @@ pub struct SingleTrackDrift<T: TireModel = CommonRoadPac2002> {
     pub brake_friction: f64,
     /// Input limits.
     pub limits: InputLimits,
+    /// How to evaluate the right-hand side ([`Arithmetic::Fast`] unless asked otherwise; the
+    /// [`DriftVariant::Published2020`] equations always in [`Arithmetic::Parity`]).
+    pub arithmetic: Arithmetic,
     /// Standstill and low speed (see the module docs).
     pub low_speed: LowSpeed,
     /// The direction a positive demand drives in ([`LowSpeed::Physical`]).
@@ -199,6 +213,7 @@ impl<T: TireModel> SingleTrackDrift<T> {
             tires_per_axle: [1.0, 1.0],
             brake_friction,
             limits: InputLimits::of(v),
+            arithmetic: Arithmetic::Fast,
             low_speed: LowSpeed::default(),
             gear: Gear::default(),
             grade: Grade::LEVEL,
@@ -215,11 +230,19 @@ impl<T: TireModel> SingleTrackDrift<T> {
         self
     }
 
+    /// The same model with another way of evaluating it.
+    pub fn with_arithmetic(mut self, arithmetic: Arithmetic) -> Self {
+        self.arithmetic = arithmetic;
+        self
+    }
+
     /// (F_xf, F_yf, F_xr, F_yr) [N], wheel axes: the axle tires at CommonRoad's slips `s_f`,
     /// `s_r` (positive braking; the tire's κ = −s), slip angles `alpha_f`, `alpha_r` [rad] and
-    /// axle loads `f_zf`, `f_zr` [N], zero camber, with the tire's combined-slip law. `std`
-    /// evaluates CommonRoad's expressions with the platform's functions
-    /// ([`Arithmetic::Parity`]), so CommonRoad's tire reproduces the package bit for bit.
+    /// axle loads `f_zf`, `f_zr` [N], zero camber, with the tire's combined-slip law, both axles
+    /// at once ([`TireModel::forces_xy_lanes`]: CommonRoad's tire lane by lane in the fast
+    /// arithmetic, the platform's functions tire by tire in the parity one, which reproduces
+    /// the package bit for bit).
+    #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn tire_forces(
         &self,
@@ -229,11 +252,18 @@ impl<T: TireModel> SingleTrackDrift<T> {
         alpha_r: f64,
         f_zf: f64,
         f_zr: f64,
+        arithmetic: Arithmetic,
     ) -> (f64, f64, f64, f64) {
         // n·F(F_z/n): with n = 1 (CommonRoad's tire) the division and product are exact.
         let [nf, nr] = self.tires_per_axle;
-        let (f_xf, f_yf) = self.tire_front.forces_xy(f_zf / nf, -s_f, alpha_f, 0.0, Arithmetic::Parity);
-        let (f_xr, f_yr) = self.tire_rear.forces_xy(f_zr / nr, -s_r, alpha_r, 0.0, Arithmetic::Parity);
+        let ([f_xf, f_xr], [f_yf, f_yr]) = T::forces_xy_lanes(
+            [&self.tire_front, &self.tire_rear],
+            [f_zf / nf, f_zr / nr],
+            [-s_f, -s_r],
+            [alpha_f, alpha_r],
+            [0.0, 0.0],
+            arithmetic,
+        );
         (nf * f_xf, nf * f_yf, nr * f_xr, nr * f_yr)
     }
 }
@@ -272,7 +302,8 @@ impl<T: TireModel> SingleTrackDrift<T> {
         let u_wr = (x[3] * x[6].cos()).max(0.0);
         let s_f = if u_wf > 0.0 { 1.0 - rw * x[7] / u_wf } else { 0.0 };
         let s_r = if u_wr > 0.0 { 1.0 - rw * x[8] / u_wr } else { 0.0 };
-        let (f_xf, f_yf, f_xr, f_yr) = self.tire_forces(s_f, s_r, alpha_f, alpha_r, f_zf, f_zr);
+        let (f_xf, f_yf, f_xr, f_yr) =
+            self.tire_forces(s_f, s_r, alpha_f, alpha_r, f_zf, f_zr, Arithmetic::Parity);
         let (t_b, t_e) = if u[1] > 0.0 { (0.0, m * rw * u[1]) } else { (m * rw * u[1], 0.0) };
         let d_v = 1.0 / m
             * (-f_yf * (x[2] - x[6]).sin()
@@ -399,14 +430,21 @@ impl<T: TireModel> SingleTrackDrift<T> {
         }
     }
 
-    /// [`LowSpeed::Physical`] (module docs).
-    fn derivative_physical(&self, x: &[f64; 9], u: &[f64; 2]) -> [f64; 9] {
+    /// [`LowSpeed::Physical`] (module docs), with the elementary functions `E`.
+    #[inline(always)]
+    fn derivative_physical<E: Elementary>(&self, x: &[f64; 9], u: &[f64; 2]) -> [f64; 9] {
         let (lf, lr, rw) = (self.lf, self.lr, self.wheel_radius);
         let lwb = lf + lr;
         let (steer, v, yaw_rate, beta) = (x[2], x[3], x[5], x[6]);
         let rate = self.limits.steering_rate(steer, u[0]);
         let d = Demand::resolve(&self.limits, self.gear, v, u[1]);
         let w = if v > 0.0 { handover_weight(v, LOW_SPEED_BAND.0, LOW_SPEED_BAND.1) } else { 0.0 };
+        if w == 1.0 {
+            // Above the band the blend below is the dynamic model itself (weight 1 on it, 0 on
+            // the rolling one, whose rows for x, y, δ and ψ are the dynamic model's): skip the
+            // rolling single track.
+            return self.dynamic_physical::<E>(x, rate, &d);
+        }
 
         // The rolling single track, on v_r = v cos β, relaxing β, ψ̇, ω onto it.
         let (sb, cb) = beta.sin_cos();
@@ -434,7 +472,7 @@ impl<T: TireModel> SingleTrackDrift<T> {
             d_omega_r_k,
         ];
         if w > 0.0 {
-            let dy = self.dynamic_physical(x, rate, &d);
+            let dy = self.dynamic_physical::<E>(x, rate, &d);
             for k in [3, 5, 6, 7, 8] {
                 f[k] = w * dy[k] + (1.0 - w) * f[k];
             }
@@ -445,32 +483,32 @@ impl<T: TireModel> SingleTrackDrift<T> {
     /// CommonRoad's dynamic equations (v > 0) with the demand's drive torque, the brake torque
     /// on each wheel through the stick–slip law (a wheel locks, never spins backwards under the
     /// brake), the grade's pull along the heading and its normal component in the loads.
-    fn dynamic_physical(&self, x: &[f64; 9], rate: f64, d: &Demand) -> [f64; 9] {
+    #[inline(always)]
+    fn dynamic_physical<E: Elementary>(&self, x: &[f64; 9], rate: f64, d: &Demand) -> [f64; 9] {
         let (lf, lr, m, i, rw) = (self.lf, self.lr, self.mass, self.yaw_inertia, self.wheel_radius);
         let g = &self.grade;
         // The tires' longitudinal force per unit mass while the wheels roll: drive less brake.
         let load = d.drive - d.brake;
-        let alpha_f = ((x[3] * x[6].sin() + x[5] * lf) / (x[3] * x[6].cos())).atan() - x[2];
-        let alpha_r = ((x[3] * x[6].sin() - x[5] * lr) / (x[3] * x[6].cos())).atan();
+        let trig = Trig::of::<E>(x);
+        let [alpha_f, alpha_r] = slip_angles::<E>(x, &trig, lf, lr);
         let f_zf = m * (-load * self.h_s + g.normal * lr) / (lr + lf);
         let f_zr = m * (load * self.h_s + g.normal * lf) / (lr + lf);
-        let u_wf = (x[3] * x[6].cos() * x[2].cos() + (x[3] * x[6].sin() + lf * x[5]) * x[2].sin()).max(0.0);
-        let u_wr = (x[3] * x[6].cos()).max(0.0);
+        let u_wf = (x[3] * trig.cos_beta * trig.cos_steer
+            + (x[3] * trig.sin_beta + lf * x[5]) * trig.sin_steer)
+            .max(0.0);
+        let u_wr = (x[3] * trig.cos_beta).max(0.0);
         let s_f = 1.0 - rw * x[7] / u_wf.max(V_MIN);
         let s_r = 1.0 - rw * x[8] / u_wr.max(V_MIN);
-        let (f_xf, f_yf, f_xr, f_yr) = self.tire_forces(s_f, s_r, alpha_f, alpha_r, f_zf, f_zr);
+        let (f_xf, f_yf, f_xr, f_yr) =
+            self.tire_forces(s_f, s_r, alpha_f, alpha_r, f_zf, f_zr, E::ARITHMETIC);
         let d_v = 1.0 / m
-            * (-f_yf * (x[2] - x[6]).sin()
-                + f_yr * x[6].sin()
-                + f_xr * x[6].cos()
-                + f_xf * (x[2] - x[6]).cos())
-            - g.along * x[6].cos();
-        let dd_psi = 1.0 / i * (f_yf * x[2].cos() * lf - f_yr * lr + f_xf * x[2].sin() * lf);
+            * (-f_yf * trig.sin_diff + f_yr * trig.sin_beta + f_xr * trig.cos_beta + f_xf * trig.cos_diff)
+            - g.along * trig.cos_beta;
+        let dd_psi = 1.0 / i * (f_yf * trig.cos_steer * lf - f_yr * lr + f_xf * trig.sin_steer * lf);
         let d_beta = -x[5]
             + 1.0 / (m * x[3])
-                * (f_yf * (x[2] - x[6]).cos() + f_yr * x[6].cos() - f_xr * x[6].sin()
-                    + f_xf * (x[2] - x[6]).sin())
-            + g.along * x[6].sin() / x[3];
+                * (f_yf * trig.cos_diff + f_yr * trig.cos_beta - f_xr * trig.sin_beta + f_xf * trig.sin_diff)
+            + g.along * trig.sin_beta / x[3];
         let (tsb, tse, iw) = (self.brake_split_front, self.drive_split_front, self.wheel_inertia);
         let (t_e, t_b) = (m * rw * d.drive, m * rw * d.brake);
         let wheel = |omega: f64, f_x: f64, drive_share: f64, brake_share: f64| {
@@ -480,8 +518,8 @@ impl<T: TireModel> SingleTrackDrift<T> {
             (other - applied) / iw
         };
         [
-            x[3] * (x[6] + x[4]).cos(),
-            x[3] * (x[6] + x[4]).sin(),
+            x[3] * trig.cos_course,
+            x[3] * trig.sin_course,
             rate,
             d_v,
             x[5],
@@ -493,54 +531,37 @@ impl<T: TireModel> SingleTrackDrift<T> {
     }
 }
 
-impl<T: TireModel> VehicleModel for SingleTrackDrift<T> {
-    type State = [f64; 9];
-    type Input = [f64; 2];
-
-    fn info(&self) -> &'static ModelInfo {
-        &INFO
-    }
-
-    #[inline]
-    fn derivative(&self, x0: &[f64; 9], u: &[f64; 2]) -> [f64; 9] {
-        if self.variant == DriftVariant::Published2020 {
-            return self.derivative_2020(x0, u);
-        }
-        if self.low_speed == LowSpeed::Physical {
-            return self.derivative_physical(x0, u);
-        }
+impl<T: TireModel> SingleTrackDrift<T> {
+    /// [`LowSpeed::CommonRoad`]: `vehicle_dynamics_std` as published (module docs), with the
+    /// elementary functions `E`.
+    #[inline(always)]
+    fn derivative_commonroad<E: Elementary>(&self, x0: &[f64; 9], u: &[f64; 2]) -> [f64; 9] {
         let mut x = *x0;
         let (lf, lr, m, i, rw) = (self.lf, self.lr, self.mass, self.yaw_inertia, self.wheel_radius);
         let lwb = lf + lr;
         let u = self.limits.apply(x[2], x[3], u);
-        let (alpha_f, alpha_r) = if x[3] > V_MIN {
-            (
-                ((x[3] * x[6].sin() + x[5] * lf) / (x[3] * x[6].cos())).atan() - x[2],
-                ((x[3] * x[6].sin() - x[5] * lr) / (x[3] * x[6].cos())).atan(),
-            )
-        } else {
-            (0.0, 0.0)
-        };
+        let trig = Trig::of::<E>(&x);
+        let [alpha_f, alpha_r] = if x[3] > V_MIN { slip_angles::<E>(&x, &trig, lf, lr) } else { [0.0, 0.0] };
         let f_zf = m * (-u[1] * self.h_s + G * lr) / (lr + lf);
         let f_zr = m * (u[1] * self.h_s + G * lf) / (lr + lf);
-        let u_wf = (x[3] * x[6].cos() * x[2].cos() + (x[3] * x[6].sin() + lf * x[5]) * x[2].sin()).max(0.0);
-        let u_wr = (x[3] * x[6].cos()).max(0.0);
+        let u_wf = (x[3] * trig.cos_beta * trig.cos_steer
+            + (x[3] * trig.sin_beta + lf * x[5]) * trig.sin_steer)
+            .max(0.0);
+        let u_wr = (x[3] * trig.cos_beta).max(0.0);
         let s_f = 1.0 - rw * x[7] / u_wf.max(V_MIN);
         let s_r = 1.0 - rw * x[8] / u_wr.max(V_MIN);
-        let (f_xf, f_yf, f_xr, f_yr) = self.tire_forces(s_f, s_r, alpha_f, alpha_r, f_zf, f_zr);
+        let (f_xf, f_yf, f_xr, f_yr) =
+            self.tire_forces(s_f, s_r, alpha_f, alpha_r, f_zf, f_zr, E::ARITHMETIC);
         let (t_b, t_e) = if u[1] > 0.0 { (0.0, m * rw * u[1]) } else { (m * rw * u[1], 0.0) };
 
         let d_v = 1.0 / m
-            * (-f_yf * (x[2] - x[6]).sin()
-                + f_yr * x[6].sin()
-                + f_xr * x[6].cos()
-                + f_xf * (x[2] - x[6]).cos());
-        let dd_psi = 1.0 / i * (f_yf * x[2].cos() * lf - f_yr * lr + f_xf * x[2].sin() * lf);
+            * (-f_yf * trig.sin_diff + f_yr * trig.sin_beta + f_xr * trig.cos_beta + f_xf * trig.cos_diff);
+        let dd_psi = 1.0 / i * (f_yf * trig.cos_steer * lf - f_yr * lr + f_xf * trig.sin_steer * lf);
         let d_beta = if x[3] > V_MIN {
             -x[5]
                 + 1.0 / (m * x[3])
-                    * (f_yf * (x[2] - x[6]).cos() + f_yr * x[6].cos() - f_xr * x[6].sin()
-                        + f_xf * (x[2] - x[6]).sin())
+                    * (f_yf * trig.cos_diff + f_yr * trig.cos_beta - f_xr * trig.sin_beta
+                        + f_xf * trig.sin_diff)
         } else {
             0.0
         };
@@ -558,8 +579,8 @@ impl<T: TireModel> VehicleModel for SingleTrackDrift<T> {
         let w_std = 0.5 * (((x[3] - V_S) / V_B).tanh() + 1.0);
         let w_ks = 1.0 - w_std;
         [
-            x[3] * (x[6] + x[4]).cos(),
-            x[3] * (x[6] + x[4]).sin(),
+            x[3] * trig.cos_course,
+            x[3] * trig.sin_course,
             u[0],
             w_std * d_v + w_ks * f_ks[3],
             w_std * x[5] + w_ks * f_ks[4],
@@ -569,11 +590,72 @@ impl<T: TireModel> VehicleModel for SingleTrackDrift<T> {
             w_std * d_omega_r + w_ks * d_omega_r_ks,
         ]
     }
+}
+
+/// The sines and cosines `std`'s dynamic equations take: of the slip angle β, the steering
+/// angle δ, δ − β and the course angle β + ψ.
+struct Trig {
+    sin_beta: f64,
+    cos_beta: f64,
+    sin_steer: f64,
+    cos_steer: f64,
+    sin_diff: f64,
+    cos_diff: f64,
+    sin_course: f64,
+    cos_course: f64,
+}
+
+impl Trig {
+    /// The four angles' sines and cosines at once, with `E`.
+    #[inline(always)]
+    fn of<E: Elementary>(x: &[f64; 9]) -> Trig {
+        let ([sin_beta, sin_steer, sin_diff, sin_course], [cos_beta, cos_steer, cos_diff, cos_course]) =
+            E::sin_cos_lanes([x[6], x[2], x[2] - x[6], x[6] + x[4]]);
+        Trig { sin_beta, cos_beta, sin_steer, cos_steer, sin_diff, cos_diff, sin_course, cos_course }
+    }
+}
+
+/// The slip angles [α_f, α_r] [rad]: α_f = atan((v sin β + ψ̇ l_f)/(v cos β)) − δ,
+/// α_r = atan((v sin β − ψ̇ l_r)/(v cos β)), both arctangents at once, with `E`.
+#[inline(always)]
+fn slip_angles<E: Elementary>(x: &[f64; 9], t: &Trig, lf: f64, lr: f64) -> [f64; 2] {
+    let [a_f, a_r] = E::atan_lanes([
+        (x[3] * t.sin_beta + x[5] * lf) / (x[3] * t.cos_beta),
+        (x[3] * t.sin_beta - x[5] * lr) / (x[3] * t.cos_beta),
+    ]);
+    [a_f - x[2], a_r]
+}
+
+impl<T: TireModel> VehicleModel for SingleTrackDrift<T> {
+    type State = [f64; 9];
+    type Input = [f64; 2];
+
+    fn info(&self) -> &'static ModelInfo {
+        &INFO
+    }
+
+    #[inline]
+    fn derivative(&self, x0: &[f64; 9], u: &[f64; 2]) -> [f64; 9] {
+        if self.variant == DriftVariant::Published2020 {
+            return self.derivative_2020(x0, u);
+        }
+        match (self.low_speed, self.arithmetic) {
+            (LowSpeed::Physical, Arithmetic::Fast) => self.derivative_physical::<LaneWise>(x0, u),
+            (LowSpeed::Physical, Arithmetic::Parity) => self.derivative_physical::<Platform>(x0, u),
+            (LowSpeed::CommonRoad, Arithmetic::Fast) => self.derivative_commonroad::<LaneWise>(x0, u),
+            (LowSpeed::CommonRoad, Arithmetic::Parity) => self.derivative_commonroad::<Platform>(x0, u),
+        }
+    }
 
     fn configure(&mut self, options: &ModelOptions) {
+        self.arithmetic = options.arithmetic;
         self.low_speed = options.low_speed;
         self.gear = options.gear;
         self.grade = Grade::new(options.grade);
+    }
+
+    fn arithmetic(&self) -> Arithmetic {
+        self.arithmetic
     }
 
     /// The steering angle is state 3 (CommonRoad's x₃ = δ).
@@ -656,6 +738,41 @@ mod tests {
             -253.94486828306555,
         ];
         super::super::tests_support::assert_rel(&bmw().derivative(&x, &u), &current, 1e-12);
+    }
+
+    /// The fast arithmetic (both axles' tires, both slip angles and the four angles' sines and
+    /// cosines lane by lane) against the parity one, in both low-speed formulations, along a
+    /// run into a turn under braking: the same derivative to 10⁻¹² of its largest component,
+    /// but not the same bits (the lane-wise functions are in use).
+    #[test]
+    fn fast_and_parity_arithmetic_agree() {
+        for low_speed in [LowSpeed::Physical, LowSpeed::CommonRoad] {
+            let mut fast = bmw();
+            fast.configure(&ModelOptions::default().with_low_speed(low_speed));
+            let parity = fast.clone().with_arithmetic(Arithmetic::Parity);
+            assert_eq!((fast.arithmetic(), parity.arithmetic()), (Arithmetic::Fast, Arithmetic::Parity));
+            let mut x = fast.init(&[0.0, 0.0, 0.0, 25.0, 0.0, 0.0, 0.0]).unwrap();
+            let u = [0.2, -4.0];
+            let mut differ = false;
+            for step in 0..3_000 {
+                let (a, b) = (fast.derivative(&x, &u), parity.derivative(&x, &u));
+                if step % 100 == 0 {
+                    let scale = b.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+                    for (i, (a, b)) in a.iter().zip(&b).enumerate() {
+                        assert!(
+                            (a - b).abs() <= 1e-12 * scale,
+                            "{low_speed:?}, step {step}, {i}: {a} vs {b}"
+                        );
+                    }
+                    differ |= a != b;
+                }
+                for (x, f) in x.iter_mut().zip(b) {
+                    *x += 1e-3 * f;
+                }
+            }
+            assert!(differ, "{low_speed:?}");
+            assert!(x[5].abs() > 0.1 && x[3] > 3.0, "{low_speed:?}: {x:?}");
+        }
     }
 
     #[test]

@@ -183,7 +183,7 @@ pub struct IntegratorSpec {
     pub rtol: Option<f64>,
     /// Absolute tolerance (dopri5).
     pub atol: Option<f64>,
-    /// `fast` (default) or `parity` (CommonRoad's rounding; `st` and `mb`).
+    /// `fast` (default) or `parity` (CommonRoad's rounding; `st`, `std` and `mb`).
     pub arithmetic: Option<String>,
 }
 

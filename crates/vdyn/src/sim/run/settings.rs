@@ -26,7 +26,7 @@ pub struct SolverSettings {
     pub rtol: f64,
     /// Absolute tolerance (DOPRI5).
     pub atol: f64,
-    /// How `st` and `mb` evaluate their right-hand sides (default fast; parity is CommonRoad's
+    /// How `st`, `std` and `mb` evaluate their right-hand sides (default fast; parity is CommonRoad's
     /// rounding, bit for bit). Applied where the model is built from its kind
     /// ([`crate::sim::job::run_kind`]); [`simulate`](super::simulate) runs the model it is given as it is.
     pub arithmetic: Arithmetic,
