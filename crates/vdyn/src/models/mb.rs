@@ -645,6 +645,27 @@ impl<T: TireModel> MultiBody<T> {
     }
 }
 
+/// The fast right-hand side ([`Arithmetic::Fast`]), compiled for x86-64-v4 (AVX-512; with Ice
+/// Lake's extensions, as [`crate::lanes`] asks), x86-64-v3 (AVX2) and the baseline x86-64, the
+/// best level the CPU has chosen at each call (a cached feature test): with AVX2 the four
+/// wheels' lanes fill one register instead of two, and the eight angles' sines and cosines one
+/// AVX-512 register. The lane-wise functions use no fused multiply-adds, so every level gives
+/// the same bits (`fast_derivative_bits_are_the_same_at_every_dispatch_level`).
+#[multiversion::multiversion(targets(
+    "x86_64+avx+avx2+avx512bw+avx512cd+avx512dq+avx512f+avx512vl+bmi1+bmi2+fma+lzcnt+movbe+popcnt",
+    "x86_64+avx+avx2+bmi1+bmi2+fma+lzcnt+movbe+popcnt",
+))]
+fn derivative_fast<T: TireModel>(model: &MultiBody<T>, x: &[f64; 29], u: &[f64; 2]) -> [f64; 29] {
+    model.derivative_in::<LaneWise>(x, u)
+}
+
+/// [`derivative_fast`] at x86-64-v3 only, for the test that compares the levels.
+#[cfg(test)]
+#[multiversion::multiversion(targets("x86_64+avx+avx2+bmi1+bmi2+fma+lzcnt+movbe+popcnt"))]
+fn derivative_fast_v3<T: TireModel>(model: &MultiBody<T>, x: &[f64; 29], u: &[f64; 2]) -> [f64; 29] {
+    model.derivative_in::<LaneWise>(x, u)
+}
+
 /// The rolling vehicle of the physical low-speed band (see [`MultiBody::rolling_band`]).
 #[derive(Debug, Clone, Copy)]
 struct RollingBand {
@@ -745,7 +766,7 @@ impl<T: TireModel> VehicleModel for MultiBody<T> {
     #[inline]
     fn derivative(&self, x: &[f64; 29], u: &[f64; 2]) -> [f64; 29] {
         match self.arithmetic {
-            Arithmetic::Fast => self.derivative_in::<LaneWise>(x, u),
+            Arithmetic::Fast => derivative_fast(self, x, u),
             Arithmetic::Parity => self.derivative_in::<Platform>(x, u),
         }
     }
@@ -990,6 +1011,31 @@ mod tests {
         }
         // Turning, and a driven wheel spinning far above rolling: large slips by the end.
         assert!(x[5].abs() > 0.2 && x[23..27].iter().any(|w| w * lanes.r_w > 2.0 * x[3]), "{x:?}");
+    }
+
+    /// The dispatched fast derivative (AVX-512 or AVX2 where the CPU has them), the AVX2 clone
+    /// and the baseline x86-64 code give the same bits, along a slipping run.
+    #[test]
+    fn fast_derivative_bits_are_the_same_at_every_dispatch_level() {
+        let m = bmw();
+        let u = [0.3, 2.0];
+        let mut x = m.init(&[0.0, 0.0, 0.0, 20.0, 0.0, 0.0, 0.0]).unwrap();
+        for step in 0..3_000 {
+            let best = m.derivative(&x, &u);
+            if step % 100 == 0 {
+                let baseline = m.derivative_in::<LaneWise>(&x, &u);
+                let v3 = derivative_fast_v3(&m, &x, &u);
+                for (level, f) in [("baseline", baseline), ("v3", v3)] {
+                    assert!(
+                        best.iter().zip(&f).all(|(a, b)| a.to_bits() == b.to_bits()),
+                        "{level}, step {step}"
+                    );
+                }
+            }
+            for (x, f) in x.iter_mut().zip(best) {
+                *x += 1e-3 * f;
+            }
+        }
     }
 
     #[test]
