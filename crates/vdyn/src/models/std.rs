@@ -592,6 +592,31 @@ impl<T: TireModel> SingleTrackDrift<T> {
     }
 }
 
+/// The fast right-hand side ([`Arithmetic::Fast`]) of either low-speed formulation, compiled for
+/// x86-64-v4, x86-64-v3 and the baseline and dispatched at run time as `mb`'s
+/// ([`crate::models::mb`]): with AVX2 the four angles' sines and cosines fill one register. The
+/// same bits at every level (`fast_derivative_bits_are_the_same_at_every_dispatch_level`).
+#[multiversion::multiversion(targets(
+    "x86_64+avx+avx2+avx512bw+avx512cd+avx512dq+avx512f+avx512vl+bmi1+bmi2+fma+lzcnt+movbe+popcnt",
+    "x86_64+avx+avx2+bmi1+bmi2+fma+lzcnt+movbe+popcnt",
+))]
+fn derivative_fast<T: TireModel>(model: &SingleTrackDrift<T>, x: &[f64; 9], u: &[f64; 2]) -> [f64; 9] {
+    match model.low_speed {
+        LowSpeed::Physical => model.derivative_physical::<LaneWise>(x, u),
+        LowSpeed::CommonRoad => model.derivative_commonroad::<LaneWise>(x, u),
+    }
+}
+
+/// [`derivative_fast`] at x86-64-v3 only, for the test that compares the levels.
+#[cfg(test)]
+#[multiversion::multiversion(targets("x86_64+avx+avx2+bmi1+bmi2+fma+lzcnt+movbe+popcnt"))]
+fn derivative_fast_v3<T: TireModel>(model: &SingleTrackDrift<T>, x: &[f64; 9], u: &[f64; 2]) -> [f64; 9] {
+    match model.low_speed {
+        LowSpeed::Physical => model.derivative_physical::<LaneWise>(x, u),
+        LowSpeed::CommonRoad => model.derivative_commonroad::<LaneWise>(x, u),
+    }
+}
+
 /// The sines and cosines `std`'s dynamic equations take: of the slip angle β, the steering
 /// angle δ, δ − β and the course angle β + ψ.
 struct Trig {
@@ -640,9 +665,8 @@ impl<T: TireModel> VehicleModel for SingleTrackDrift<T> {
             return self.derivative_2020(x0, u);
         }
         match (self.low_speed, self.arithmetic) {
-            (LowSpeed::Physical, Arithmetic::Fast) => self.derivative_physical::<LaneWise>(x0, u),
+            (_, Arithmetic::Fast) => derivative_fast(self, x0, u),
             (LowSpeed::Physical, Arithmetic::Parity) => self.derivative_physical::<Platform>(x0, u),
-            (LowSpeed::CommonRoad, Arithmetic::Fast) => self.derivative_commonroad::<LaneWise>(x0, u),
             (LowSpeed::CommonRoad, Arithmetic::Parity) => self.derivative_commonroad::<Platform>(x0, u),
         }
     }
@@ -772,6 +796,36 @@ mod tests {
             }
             assert!(differ, "{low_speed:?}");
             assert!(x[5].abs() > 0.1 && x[3] > 3.0, "{low_speed:?}: {x:?}");
+        }
+    }
+
+    /// The dispatched fast derivative, the AVX2 clone and the baseline x86-64 code give the
+    /// same bits, in both low-speed formulations, along a run into a turn under braking.
+    #[test]
+    fn fast_derivative_bits_are_the_same_at_every_dispatch_level() {
+        for low_speed in [LowSpeed::Physical, LowSpeed::CommonRoad] {
+            let mut m = bmw();
+            m.configure(&ModelOptions::default().with_low_speed(low_speed));
+            let mut x = m.init(&[0.0, 0.0, 0.0, 25.0, 0.0, 0.0, 0.0]).unwrap();
+            let u = [0.2, -4.0];
+            for step in 0..3_000 {
+                let best = m.derivative(&x, &u);
+                if step % 100 == 0 {
+                    let baseline = match low_speed {
+                        LowSpeed::Physical => m.derivative_physical::<LaneWise>(&x, &u),
+                        LowSpeed::CommonRoad => m.derivative_commonroad::<LaneWise>(&x, &u),
+                    };
+                    for (level, f) in [("baseline", baseline), ("v3", derivative_fast_v3(&m, &x, &u))] {
+                        assert!(
+                            best.iter().zip(&f).all(|(a, b)| a.to_bits() == b.to_bits()),
+                            "{low_speed:?}, {level}, step {step}"
+                        );
+                    }
+                }
+                for (x, f) in x.iter_mut().zip(best) {
+                    *x += 1e-3 * f;
+                }
+            }
         }
     }
 
