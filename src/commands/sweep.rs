@@ -198,6 +198,11 @@ impl SweepObserver for Observer<'_> {
         self.stop.load(Ordering::SeqCst)
     }
 
+    /// Only --keep-runs writes the rows.
+    fn needs_rows(&self) -> bool {
+        self.keep.is_some()
+    }
+
     fn finished(&self, index: usize, run: &Recorded) -> Result<(), String> {
         match self.keep {
             Some(dir) => {

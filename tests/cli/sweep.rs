@@ -135,6 +135,18 @@ fn keep_runs_writes_each_run_and_sweep_files_work() {
     assert!(first.starts_with("t,"));
     assert!(runs.join("run-000001.csv").exists());
 
+    // Without --keep-runs the runs keep no table, only their last row: the summary is the same
+    // byte for byte, and its final state is the last row of each kept run.
+    let mut args = vec!["--model", "st", "--vehicle", "bmw-320i", "--init", "0,0,0,20,0,0,0"];
+    args.extend(["--input", "0.05,0.5", "--duration", "1.5", "--vary", "init.v=10..20", "--runs", "3"]);
+    let summary = sweep(&args);
+    args.extend(["--keep-runs", runs.to_str().unwrap()]);
+    assert_eq!(sweep(&args), summary);
+    for (i, x) in column(&summary, "final.x").iter().enumerate() {
+        let run = std::fs::read_to_string(runs.join(format!("run-{i:06}.csv"))).unwrap();
+        assert_eq!(&column(&run, "x").last().unwrap().parse::<f64>().unwrap(), &x.parse::<f64>().unwrap());
+    }
+
     let scenario = dir.join("straight.toml");
     let repo = env!("CARGO_MANIFEST_DIR");
     std::fs::copy(format!("{repo}/examples/scenarios/straight-line-braking.toml"), &scenario).unwrap();

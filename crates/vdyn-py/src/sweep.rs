@@ -33,6 +33,11 @@ impl SweepObserver for Observer {
     fn stop_requested(&self) -> bool {
         self.stop.load(Ordering::SeqCst)
     }
+
+    /// The result is the summary alone.
+    fn needs_rows(&self) -> bool {
+        false
+    }
 }
 
 fn plan_error(e: SweepError) -> PyErr {

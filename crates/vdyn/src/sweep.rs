@@ -19,8 +19,8 @@
 
 use crate::Vehicle;
 use crate::models::ModelInfo;
-use crate::sim::job::{JobError, Prepared, initial_state, run_kind};
-use crate::sim::{CORE_DIMENSIONS, CORE_NAMES, Control, Initial, Recorded, Summary};
+use crate::sim::job::{JobError, Prepared, initial_state, run_kind_keeping};
+use crate::sim::{CORE_DIMENSIONS, CORE_NAMES, Control, Initial, Recorded, Rows, Summary};
 use crate::units::{Dimension, UnitContext, parse_any, parse_quantity};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -707,10 +707,10 @@ impl Sweep {
     /// The run's [`JobError`]: a vehicle parameter out of range, a model that cannot start, a
     /// diverging state.
     pub fn run_member(&self, index: usize) -> Result<Recorded, JobError> {
-        self.run_values(&self.plan.values(index))
+        self.run_values(&self.plan.values(index), Rows::All)
     }
 
-    fn run_values(&self, values: &[f64]) -> Result<Recorded, JobError> {
+    fn run_values(&self, values: &[f64], keep: Rows) -> Result<Recorded, JobError> {
         let mut vehicle = std::borrow::Cow::Borrowed(&self.vehicle);
         let mut spec = self.prepared.spec.clone();
         let mut core = self.core;
@@ -750,7 +750,7 @@ impl Sweep {
         for (j, value) in state_overrides {
             state[j] = value;
         }
-        run_kind(self.prepared.kind, &vehicle, &Initial::State(state), &spec, self.gravity)
+        run_kind_keeping(self.prepared.kind, &vehicle, &Initial::State(state), &spec, self.gravity, keep)
     }
 }
 
@@ -792,7 +792,15 @@ pub trait SweepObserver: Sync {
         false
     }
 
-    /// A member's run has finished (e.g. to write its CSV). An `Err(text)` becomes the member's
+    /// Whether [`SweepObserver::finished`] reads the runs' rows (e.g. to write them). When it does
+    /// not, the members run keeping their last row only ([`Rows::Last`]), which leaves the
+    /// summary as it is and saves building the table; the default is `true`.
+    fn needs_rows(&self) -> bool {
+        true
+    }
+
+    /// A member's run has finished (e.g. to write its CSV); its rows are all of them, or only the
+    /// last when [`SweepObserver::needs_rows`] is false. An `Err(text)` becomes the member's
     /// status in the summary instead of `ok`.
     fn finished(&self, index: usize, run: &Recorded) -> Result<(), String> {
         let _ = (index, run);
@@ -805,8 +813,12 @@ pub trait SweepObserver: Sync {
     }
 }
 
-/// The observer that hears nothing.
-impl SweepObserver for () {}
+/// The observer that hears nothing (and reads no rows).
+impl SweepObserver for () {
+    fn needs_rows(&self) -> bool {
+        false
+    }
+}
 
 /// One member's result, as it goes into the summary.
 #[derive(Debug, Clone, PartialEq)]
@@ -931,6 +943,7 @@ fn csv_field(text: &str) -> String {
 pub fn run<O: SweepObserver + ?Sized>(sweep: &Sweep, options: &SweepOptions, observer: &O) -> SweepResult {
     use rayon::prelude::*;
     let indices: Vec<usize> = sweep.plan.shard_indices(options.shard).collect();
+    let keep = if observer.needs_rows() { Rows::All } else { Rows::Last };
     let members: Vec<Option<MemberResult>> = indices
         .par_iter()
         .map(|&index| {
@@ -938,7 +951,7 @@ pub fn run<O: SweepObserver + ?Sized>(sweep: &Sweep, options: &SweepOptions, obs
                 return None;
             }
             let values = sweep.plan.values(index);
-            let outcome = match sweep.run_values(&values) {
+            let outcome = match sweep.run_values(&values, keep) {
                 Ok(rec) => {
                     let note = observer.finished(index, &rec).err();
                     let n = sweep.info.states.len();

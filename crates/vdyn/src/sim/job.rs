@@ -6,7 +6,7 @@
 use crate::Vehicle;
 use crate::models::{ModelError, ModelKind, StateVector, VehicleModel};
 use crate::sim::loads::WheelLoads;
-use crate::sim::run::{Control, Recorded, RunSpec, SimError, Warning, simulate};
+use crate::sim::run::{Control, Recorded, Rows, RunSpec, SimError, Warning, simulate_keeping};
 use crate::sim::scenario::{Initial, Scenario, ScenarioError};
 
 /// Errors of a scenario run.
@@ -57,8 +57,19 @@ pub fn run_model<M: WheelLoads>(
     spec: &RunSpec,
     gravity: f64,
 ) -> Result<Recorded, JobError> {
+    run_model_keeping(model, initial, spec, gravity, Rows::All)
+}
+
+/// [`run_model`], keeping the rows `keep` says ([`simulate_keeping`]).
+pub fn run_model_keeping<M: WheelLoads>(
+    model: &M,
+    initial: &Initial,
+    spec: &RunSpec,
+    gravity: f64,
+    keep: Rows,
+) -> Result<Recorded, JobError> {
     let x0 = initial_state(model, initial)?;
-    Ok(simulate(model, x0, spec, gravity)?)
+    Ok(simulate_keeping(model, x0, spec, gravity, keep)?)
 }
 
 /// Runs a model named by `kind` on `vehicle`, with the model options `spec.solver` names
@@ -70,9 +81,22 @@ pub fn run_kind(
     spec: &RunSpec,
     gravity: f64,
 ) -> Result<Recorded, JobError> {
+    run_kind_keeping(kind, vehicle, initial, spec, gravity, Rows::All)
+}
+
+/// [`run_kind`], keeping the rows `keep` says ([`simulate_keeping`]: with [`Rows::Last`] the
+/// same summary and last row, no table).
+pub fn run_kind_keeping(
+    kind: ModelKind,
+    vehicle: &Vehicle,
+    initial: &Initial,
+    spec: &RunSpec,
+    gravity: f64,
+    keep: Rows,
+) -> Result<Recorded, JobError> {
     crate::with_model!(kind, vehicle, |mut model| {
         model.configure(&spec.solver.model_options());
-        run_model(&model, initial, spec, gravity)
+        run_model_keeping(&model, initial, spec, gravity, keep)
     })?
 }
 

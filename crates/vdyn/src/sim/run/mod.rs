@@ -64,13 +64,13 @@ mod summary;
 
 pub use control::STEER_TRACKING_GAIN;
 pub use errors::{Diverged, SimError};
-pub use recording::{Recorded, columns};
+pub use recording::{Recorded, Rows, columns};
 pub use settings::{Control, MAX_FIXED_STEPS, MAX_ROWS, Method, RunSpec, SolverSettings, StopEvents};
 pub use summary::{StopReason, Summary, UnknownStopReason, Warning};
 
 use control::{Inputs, roles};
 use errors::non_finite;
-use recording::{Layout, row};
+use recording::{Layout, row, row_is_finite};
 use stepping::{HeldRhs, ModelRhs, Outputs, Watch, min_load, plain_fixed_steps, run_stepper};
 use summary::Tally;
 
@@ -122,6 +122,45 @@ pub fn simulate<M: WheelLoads>(
     x0: M::State,
     spec: &RunSpec,
     gravity: f64,
+) -> Result<Recorded, SimError> {
+    simulate_keeping(model, x0, spec, gravity, Rows::All)
+}
+
+/// [`simulate`], keeping the recorded rows `keep` says: with [`Rows::Last`] the run records as
+/// [`Rows::All`] does — the same output times, each row's outputs tallied into the summary —
+/// but builds no rows, and [`Recorded::rows`] holds the last row alone (none when a fault came
+/// before the first finite row). The summary, the course and every error are those of
+/// [`simulate`], bit for bit; only the table is shorter.
+///
+/// # Errors
+///
+/// Those of [`simulate`]; a [`Diverged`] run's partial rows are the last kept row alone.
+///
+/// ```
+/// use vdyn::Vehicle;
+/// use vdyn::models::{VehicleModel, st::SingleTrack};
+/// use vdyn::sim::{Control, Rows, RunSpec, SolverSettings, StopEvents, simulate, simulate_keeping};
+/// let model = SingleTrack::new(&Vehicle::preset("bmw-320i")?)?;
+/// let x0 = model.init(&[0.0, 0.0, 0.0, 15.0, 0.0, 0.0, 0.0]).unwrap();
+/// let spec = RunSpec {
+///     solver: SolverSettings::default(),
+///     duration: 1.0,
+///     stop: StopEvents::default(),
+///     control: Control::Raw(vec![0.05, 0.5]),
+///     footprint: None,
+/// };
+/// let (all, last) = (simulate(&model, x0, &spec, 9.81)?, simulate_keeping(&model, x0, &spec, 9.81, Rows::Last)?);
+/// assert_eq!((all.rows.len(), last.rows.len()), (1001, 1));
+/// assert_eq!(last.rows[0], all.rows[1000]);
+/// assert_eq!(last.summary, all.summary);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn simulate_keeping<M: WheelLoads>(
+    model: &M,
+    x0: M::State,
+    spec: &RunSpec,
+    gravity: f64,
+    keep: Rows,
 ) -> Result<Recorded, SimError> {
     let s = spec.solver;
     if !(spec.duration > 0.0 && spec.duration.is_finite()) {
@@ -202,14 +241,32 @@ pub fn simulate<M: WheelLoads>(
         _ => None,
     };
     let mut tally = Tally::new(reference);
+    // With `Rows::Last`: the last output (t, x, u), and the last one before the first output
+    // with a non-finite value (the row a faulted run ends with); their rows are built at the end.
+    let mut last: Option<(f64, M::State, M::Input)> = None;
+    let mut last_finite: Option<(f64, M::State, M::Input)> = None;
+    let mut seen_non_finite = false;
     // One row and its summary channels per output time.
     let mut record = |t: f64, x: &M::State| {
         let u = inputs.at(model, t, x);
         let o = model.outputs(x, &u);
         let loads = model.wheel_loads(x);
-        let r = row(model, t, x, &u, &o, loads, layout);
-        tally.add(t, &o, loads, &r, reference);
-        rows.push(r);
+        match keep {
+            Rows::All => {
+                let r = row(model, t, x, &u, &o, loads, layout);
+                tally.add(t, &o, loads, r.iter().all(|v| v.is_finite()), reference);
+                rows.push(r);
+            }
+            Rows::Last => {
+                let finite = row_is_finite(model, t, x, &u, &o, loads, layout);
+                tally.add(t, &o, loads, finite, reference);
+                seen_non_finite |= !finite;
+                if !seen_non_finite {
+                    last_finite = Some((t, *x, u));
+                }
+                last = Some((t, *x, u));
+            }
+        }
     };
     record(0.0, &x0);
 
@@ -290,6 +347,7 @@ pub fn simulate<M: WheelLoads>(
         if let Some(k) = rows.iter().position(|r| r.iter().any(|v| !v.is_finite())) {
             rows.truncate(k);
         }
+        rows.extend(last_finite.map(|(t, x, u)| row_at(model, t, &x, &u, layout)));
         let summary = tally.up_to_non_finite().summary(
             model,
             course.as_ref(),
@@ -313,7 +371,13 @@ pub fn simulate<M: WheelLoads>(
         }
         summary.warnings.push(Warning::StepBeyondStability(unstable));
     }
+    rows.extend(last.map(|(t, x, u)| row_at(model, t, &x, &u, layout)));
     Ok(Recorded { columns, units, rows, summary, course })
+}
+
+/// The row recorded at (t, x) under the input `u`.
+fn row_at<M: WheelLoads>(model: &M, t: f64, x: &M::State, u: &M::Input, layout: Layout) -> Vec<f64> {
+    row(model, t, x, u, &model.outputs(x, u), model.wheel_loads(x), layout)
 }
 
 #[cfg(test)]

@@ -124,6 +124,50 @@ pub fn columns<M: WheelLoads>(model: &M) -> (Vec<String>, Vec<&'static str>) {
     (names, units)
 }
 
+/// Which of its recorded rows a run keeps. The summary is tallied over every recorded row either
+/// way, so it is the same, bit for bit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Rows {
+    /// Every recorded row (the default).
+    #[default]
+    All,
+    /// The last row only, the one [`Rows::All`] ends with: of a run that stops on a numerical
+    /// fault, the last row before the first one with a non-finite value. For runs whose table
+    /// nobody reads (a sweep's members): no row is built or stored while the run goes.
+    Last,
+}
+
+/// Passes the values of one row to `take`, a slice at a time, in column order: the one place
+/// that says what a row holds, for [`row`] and [`row_is_finite`].
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn row_values<M: WheelLoads>(
+    model: &M,
+    t: f64,
+    x: &M::State,
+    u: &M::Input,
+    o: &StandardOutputs,
+    loads: Option<[f64; 4]>,
+    layout: Layout,
+    mut take: impl FnMut(&[f64]),
+) {
+    take(&[t]);
+    take(x.as_ref());
+    take(u.as_ref());
+    take(&[o.cg_x, o.cg_y, o.yaw, o.speed, o.yaw_rate, o.long_accel, o.lat_accel, o.steer, o.slip_angle]);
+    if layout.hitch.is_some() {
+        take(&[o.hitch_angle.unwrap_or(f64::NAN)]);
+    }
+    if layout.wheel_loads.is_some() {
+        take(&loads.unwrap_or([f64::NAN; 4]));
+    }
+    if layout.attitude.is_some() {
+        let e = model.attitude(x);
+        take(&e.map_or([f64::NAN; 3], |e| [e.yaw, e.pitch, e.roll]));
+    }
+}
+
+/// The recorded row of (t, x, u) with the outputs `o` and the normal loads `loads`.
 pub(super) fn row<M: WheelLoads>(
     model: &M,
     t: f64,
@@ -134,32 +178,24 @@ pub(super) fn row<M: WheelLoads>(
     layout: Layout,
 ) -> Vec<f64> {
     let mut r = Vec::with_capacity(layout.len);
-    r.push(t);
-    r.extend_from_slice(x.as_ref());
-    r.extend_from_slice(u.as_ref());
-    r.extend_from_slice(&[
-        o.cg_x,
-        o.cg_y,
-        o.yaw,
-        o.speed,
-        o.yaw_rate,
-        o.long_accel,
-        o.lat_accel,
-        o.steer,
-        o.slip_angle,
-    ]);
-    if layout.hitch.is_some() {
-        r.push(o.hitch_angle.unwrap_or(f64::NAN));
-    }
-    if layout.wheel_loads.is_some() {
-        r.extend_from_slice(&loads.unwrap_or([f64::NAN; 4]));
-    }
-    if layout.attitude.is_some() {
-        let e = model.attitude(x);
-        r.extend_from_slice(&e.map_or([f64::NAN; 3], |e| [e.yaw, e.pitch, e.roll]));
-    }
+    row_values(model, t, x, u, o, loads, layout, |v| r.extend_from_slice(v));
     debug_assert_eq!(r.len(), layout.len);
     r
+}
+
+/// Whether every value of the row [`row`] would record is finite, without building it.
+pub(super) fn row_is_finite<M: WheelLoads>(
+    model: &M,
+    t: f64,
+    x: &M::State,
+    u: &M::Input,
+    o: &StandardOutputs,
+    loads: Option<[f64; 4]>,
+    layout: Layout,
+) -> bool {
+    let mut finite = true;
+    row_values(model, t, x, u, o, loads, layout, |v| finite &= v.iter().all(|v| v.is_finite()));
+    finite
 }
 
 #[cfg(test)]

@@ -292,17 +292,17 @@ impl Tally {
         Tally { path: reference.map(|_| PathErrors::default()), ..Tally::default() }
     }
 
-    /// Adds the row recorded at `t` with the outputs `o` and the normal loads `loads`; `row` is
-    /// the whole recorded row, checked for non-finite values.
+    /// Adds the row recorded at `t` with the outputs `o` and the normal loads `loads`; `finite`
+    /// says whether every value of the whole recorded row is finite.
     pub(super) fn add(
         &mut self,
         t: f64,
         o: &StandardOutputs,
         loads: Option<[f64; 4]>,
-        row: &[f64],
+        finite: bool,
         reference: Option<&Path>,
     ) {
-        if self.before_non_finite.is_none() && row.iter().any(|v| !v.is_finite()) {
+        if self.before_non_finite.is_none() && !finite {
             self.before_non_finite = Some(Box::new(self.clone()));
         }
         self.peak_lat_accel = self.peak_lat_accel.max(o.lat_accel.abs());

@@ -399,3 +399,168 @@ fn the_summary_tallied_while_recording_is_the_summary_of_the_rows() {
     assert_eq!(d.partial.summary.end_time_s, last[0]);
     assert_eq!(d.partial.summary.final_speed_mps, last[d.partial.column("speed").unwrap()]);
 }
+
+/// [`Riccati`] whose lateral acceleration is `wild`²: it overflows a step or more before the
+/// state does, so a run ends with rows whose outputs are non-finite while the state is finite.
+struct LoudRiccati;
+
+impl VehicleModel for LoudRiccati {
+    type State = [f64; 2];
+    type Input = [f64; 1];
+    fn info(&self) -> &'static ModelInfo {
+        &RICCATI
+    }
+    fn derivative(&self, x: &[f64; 2], u: &[f64; 1]) -> [f64; 2] {
+        Riccati.derivative(x, u)
+    }
+    fn outputs(&self, x: &[f64; 2], u: &[f64; 1]) -> StandardOutputs {
+        StandardOutputs { lat_accel: x[1] * x[1], ..Riccati.outputs(x, u) }
+    }
+}
+
+impl WheelLoads for LoudRiccati {}
+
+/// Runs `spec` keeping every row and keeping the last only, and checks that the second is the
+/// first with its table cut to the last row: the same summary (compared through `Debug` as well,
+/// which tells −0 from 0 and prints every digit), the same course, the same error. Returns the
+/// full run's outcome.
+fn check_last_row_run<M: WheelLoads>(
+    model: &M,
+    x0: M::State,
+    spec: &RunSpec,
+    what: &str,
+) -> Result<Recorded, SimError> {
+    let all = simulate(model, x0, spec, 9.81);
+    let last = simulate_keeping(model, x0, spec, 9.81, Rows::Last);
+    let cut = |r: &Recorded| Recorded { rows: r.rows.last().cloned().into_iter().collect(), ..r.clone() };
+    match (&all, &last) {
+        (Ok(a), Ok(b)) => {
+            assert_eq!(b, &cut(a), "{what}");
+            assert_eq!(format!("{:?}", a.summary), format!("{:?}", b.summary), "{what}");
+            assert_eq!(b.rows.len(), 1, "{what}");
+        }
+        (Err(SimError::Diverged(a)), Err(SimError::Diverged(b))) => {
+            assert_eq!((&a.message, a.time, &a.fault), (&b.message, b.time, &b.fault), "{what}");
+            assert_eq!(b.partial, cut(&a.partial), "{what}");
+            assert_eq!(format!("{:?}", a.partial.summary), format!("{:?}", b.partial.summary), "{what}");
+        }
+        (a, b) => assert_eq!(a.as_ref().err(), b.as_ref().err(), "{what}"),
+    }
+    all
+}
+
+#[test]
+fn a_run_keeping_its_last_row_has_the_summary_of_the_full_run() {
+    use crate::sim::course::{Footprint, Iso3888};
+    let circle = Course::path_only("circle", Path::circle(30.0, true, 400).unwrap());
+    let iso = Course::iso3888(Iso3888::Part2, 1.6, 0.0).unwrap();
+    let footprint = Footprint { length: 4.4, width: 1.6, centre_ahead: 0.0 };
+    let steer = Signal::Step { start: 0.1, amplitude: 0.05, rise_time: 0.2 };
+    let brake = Control::OpenLoop { steer: None, accel: Some(Signal::Constant { value: -6.0 }) };
+    let mut reasons = Vec::new();
+    // Rows at every step and at every 7th (DOPRI5: every 1 and 7 ms on its dense output).
+    for (method, record_every) in
+        [(Method::Euler, 1), (Method::Rk4, 7), (Method::Dopri5, 1), (Method::Dopri5, 7)]
+    {
+        let mut cases = vec![
+            ("raw", spec(Control::Raw(vec![0.01, 0.5]), 2.345, method)),
+            ("open loop", spec(Control::OpenLoop { steer: Some(steer.clone()), accel: None }, 2.0, method)),
+            (
+                "driver on a circle",
+                spec(
+                    Control::Driver { driver: driver_for(8.0), course: Box::new(circle.clone()) },
+                    1.5,
+                    method,
+                ),
+            ),
+        ];
+        // Braking to rest: the speed-zero event ends the run between output times.
+        let mut s = spec(brake.clone(), 10.0, method);
+        s.stop.speed_zero = true;
+        cases.push(("braking to rest", s));
+        // The lane change aimed 1 m left: cones hit, with and without the cone-hit stop.
+        let mut s =
+            spec(Control::Driver { driver: driver_for(10.0), course: Box::new(iso.clone()) }, 3.0, method);
+        if let Control::Driver { course, .. } = &mut s.control {
+            course.reference.points.iter_mut().for_each(|p| p[1] += 1.0);
+        }
+        s.footprint = Some(footprint);
+        cases.push(("cones counted", s.clone()));
+        s.stop.cone_hit = true;
+        cases.push(("cone-hit stop", s));
+        for (what, mut s) in cases {
+            s.solver.record_every = record_every;
+            let x0 = [-M.b, if what.starts_with("cone") { 1.0 } else { 0.0 }, 0.0, 8.0, 0.0];
+            let what = format!("{what}, {method}, every {record_every}");
+            let run = check_last_row_run(&M, x0, &s, &what).unwrap();
+            reasons.push(run.summary.stop_reason);
+            if what.starts_with("cone") {
+                assert!(run.summary.cones_hit > 0, "{what}");
+            }
+        }
+    }
+    for r in [StopReason::Duration, StopReason::SpeedZero, StopReason::ConeHit] {
+        assert!(reasons.contains(&r), "no run stopped by {r}");
+    }
+    // Faults: in the plain loop and the event loop, and with outputs that overflow before the
+    // state does (the kept rows then end before the last finite state).
+    let mut outputs_overflowed = false;
+    for (method, watch_speed) in [(Method::Euler, false), (Method::Rk4, false), (Method::Rk4, true)] {
+        let mut s = spec(Control::Raw(vec![0.0]), 2.0, method);
+        s.stop.speed_zero = watch_speed;
+        s.solver.record_every = 1;
+        let what = format!("riccati, {method}, speed watch {watch_speed}");
+        assert!(matches!(check_last_row_run(&Riccati, [1.0, 2.0], &s, &what), Err(SimError::Diverged(_))));
+        let Err(SimError::Diverged(d)) = check_last_row_run(&LoudRiccati, [1.0, 2.0], &s, &what) else {
+            panic!("{what}: expected Diverged")
+        };
+        let SimError::NonFinite { last_time, .. } = d.fault else { panic!("{what}: {:?}", d.fault) };
+        outputs_overflowed |= d.partial.rows.last().unwrap()[0] < last_time;
+    }
+    assert!(outputs_overflowed, "no run had a finite state with non-finite outputs");
+}
+
+#[test]
+fn real_models_keeping_their_last_row_have_the_summaries_of_their_full_runs() {
+    // The shipped scenarios (driver, cones, maneuvers, DOPRI5, a trailer), `mb` in the sine with
+    // dwell stopping where a wheel lifts and, without the stop, blowing up after it, and `rigid6`
+    // (Euler angles in its rows).
+    use crate::sim::job::{initial_state, load_scenario};
+    use crate::sim::scenario::Initial;
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/scenarios");
+    let units = crate::UnitContext::default();
+    let mut stops = Vec::new();
+    let mut cases = Vec::new();
+    for name in ["iso3888-2-lane-change", "step-steer", "straight-line-braking", "tractor-semitrailer-turn"] {
+        cases.push((name.to_string(), load_scenario(&dir.join(format!("{name}.toml")), &units).unwrap()));
+    }
+    let (vehicle, mut mb) = load_scenario(&dir.join("sine-with-dwell.toml"), &units).unwrap();
+    mb.kind = crate::models::ModelKind::Mb;
+    mb.spec.duration = 3.0;
+    mb.spec.solver.step = 0.002;
+    cases.push(("mb blowing up".to_string(), (vehicle.clone(), mb.clone())));
+    mb.spec.stop.wheel_lift = true;
+    mb.spec.solver.step = 0.001;
+    cases.push(("mb lifting a wheel".to_string(), (vehicle.clone(), mb.clone())));
+    let mut rigid6 = mb.clone();
+    rigid6.kind = crate::models::ModelKind::Rigid6;
+    rigid6.spec.duration = 0.5;
+    rigid6.spec.control = Control::Raw(vec![500.0, 100.0, 0.0, 0.0, 0.0, 50.0]);
+    rigid6.initial = Initial::Core([0.0, 0.0, 0.0, 10.0, 0.0, 0.1, 0.0]);
+    cases.push(("rigid6".to_string(), (vehicle, rigid6)));
+    for (what, (vehicle, p)) in &cases {
+        crate::with_model!(p.kind, vehicle, |mut model| {
+            model.configure(&p.spec.solver.model_options());
+            let x0 = initial_state(&model, &p.initial).unwrap();
+            let run = check_last_row_run(&model, x0, &p.spec, what);
+            stops.push(match &run {
+                Ok(r) => r.summary.stop_reason,
+                Err(SimError::Diverged(d)) => d.partial.summary.stop_reason,
+                Err(e) => panic!("{what}: {e}"),
+            });
+        })
+        .unwrap();
+    }
+    assert!(stops.contains(&StopReason::WheelLift), "{stops:?}");
+    assert!(stops.contains(&StopReason::NumericalFault), "{stops:?}");
+}
