@@ -241,11 +241,11 @@ pub fn simulate_keeping<M: WheelLoads>(
         _ => None,
     };
     let mut tally = Tally::new(reference);
-    // With `Rows::Last`: the last output (t, x, u), and the last one before the first output
-    // with a non-finite value (the row a faulted run ends with); their rows are built at the end.
-    let mut last: Option<(f64, M::State, M::Input)> = None;
-    let mut last_finite: Option<(f64, M::State, M::Input)> = None;
-    let mut seen_non_finite = false;
+    // With `Rows::Last`: the last output (t, x, u), and once an output has a non-finite value,
+    // the one before the first such (the row a faulted run ends with); their rows are built at
+    // the end.
+    let mut last: Output<M> = None;
+    let mut before_non_finite: Option<Output<M>> = None;
     // One row and its summary channels per output time.
     let mut record = |t: f64, x: &M::State| {
         let u = inputs.at(model, t, x);
@@ -260,9 +260,8 @@ pub fn simulate_keeping<M: WheelLoads>(
             Rows::Last => {
                 let finite = row_is_finite(model, t, x, &u, &o, loads, layout);
                 tally.add(t, &o, loads, finite, reference);
-                seen_non_finite |= !finite;
-                if !seen_non_finite {
-                    last_finite = Some((t, *x, u));
+                if !finite && before_non_finite.is_none() {
+                    before_non_finite = Some(last);
                 }
                 last = Some((t, *x, u));
             }
@@ -347,7 +346,10 @@ pub fn simulate_keeping<M: WheelLoads>(
         if let Some(k) = rows.iter().position(|r| r.iter().any(|v| !v.is_finite())) {
             rows.truncate(k);
         }
-        rows.extend(last_finite.map(|(t, x, u)| row_at(model, t, &x, &u, layout)));
+        if keep == Rows::Last {
+            let kept = before_non_finite.unwrap_or(last);
+            rows.extend(kept.map(|(t, x, u)| row_at(model, t, &x, &u, layout)));
+        }
         let summary = tally.up_to_non_finite().summary(
             model,
             course.as_ref(),
@@ -374,6 +376,10 @@ pub fn simulate_keeping<M: WheelLoads>(
     rows.extend(last.map(|(t, x, u)| row_at(model, t, &x, &u, layout)));
     Ok(Recorded { columns, units, rows, summary, course })
 }
+
+/// An output time [s] with its state and input, if there was one.
+type Output<M> =
+    Option<(f64, <M as crate::models::VehicleModel>::State, <M as crate::models::VehicleModel>::Input)>;
 
 /// The row recorded at (t, x) under the input `u`.
 fn row_at<M: WheelLoads>(model: &M, t: f64, x: &M::State, u: &M::Input, layout: Layout) -> Vec<f64> {
