@@ -5,6 +5,10 @@
 //! The 10 s runs are timed twice: in wall time (`rk4_10s_at_1ms`) and in the benchmark thread's
 //! CPU time (`rk4_10s_at_1ms_cpu`), which the other work of a shared machine does not inflate.
 //!
+//! `sweep_overhead_cpu` times 200 runs of 2 s through the sweep (`vdyn::sweep::run` on a
+//! one-thread pool, as `vdyn sweep --threads 1`) against the same runs through `simulate`, in the
+//! CPU time of all the process's threads: their difference over 200 is the sweep's cost per run.
+//!
 //! Run: `cargo bench -p vdyn-bench --bench hot_path` (or `-- rk4_10s_at_1ms_cpu` for one group).
 //! Report ratios against the baseline measured in the same run (the machine is shared):
 //! `docs/performance.md` records them.
@@ -21,10 +25,13 @@ use vdyn::models::{
     ks::KinematicSingleTrack, kst::KinematicSingleTrackTrailer, mb::MultiBody, pm::PointMass,
 };
 use vdyn::models::{rigid6::RigidBody6, st::SingleTrack, std_drift::SingleTrackDrift};
+use vdyn::sim::job::Prepared;
 use vdyn::sim::job::run_kind;
-use vdyn::sim::run::{Control, Method, RunSpec, SolverSettings, StopEvents, simulate};
+use vdyn::sim::run::{
+    Control, Method, Rows, RunSpec, SolverSettings, StopEvents, simulate, simulate_keeping,
+};
 use vdyn::sim::scenario::Initial;
-use vdyn::sweep::{Sampling, SweepPlan, Target, Variation};
+use vdyn::sweep::{Sampling, Sweep, SweepOptions, SweepPlan, Target, Variation, VarySpec};
 
 const G: f64 = 9.81;
 const STEP: f64 = 0.001;
@@ -451,6 +458,90 @@ fn sweep(c: &mut Criterion) {
     group.finish();
 }
 
+/// The CPU time of every thread of the process [ns]: the sum of the first fields of
+/// `/proc/self/task/*/schedstat`, so that work handed to a thread pool counts (a thread that has
+/// ended by the second reading drops out: the pools here live as long as the measurement).
+struct ProcessCpuTime;
+
+fn process_cpu_ns() -> u64 {
+    std::fs::read_dir("/proc/self/task")
+        .expect("/proc/self/task (Linux)")
+        .filter_map(|task| std::fs::read_to_string(task.ok()?.path().join("schedstat")).ok())
+        .filter_map(|s| s.split_whitespace().next().and_then(|v| v.parse::<u64>().ok()))
+        .sum()
+}
+
+impl Measurement for ProcessCpuTime {
+    type Intermediate = u64;
+    type Value = u64;
+    fn start(&self) -> u64 {
+        process_cpu_ns()
+    }
+    fn end(&self, start: u64) -> u64 {
+        process_cpu_ns().saturating_sub(start)
+    }
+    fn add(&self, a: &u64, b: &u64) -> u64 {
+        a + b
+    }
+    fn zero(&self) -> u64 {
+        0
+    }
+    fn to_f64(&self, v: &u64) -> f64 {
+        *v as f64
+    }
+    fn formatter(&self) -> &dyn ValueFormatter {
+        &CpuNanos
+    }
+}
+
+/// 200 runs of `st` for 2 s (RK4 at 1 ms, initial speeds 10 to 30 m/s), through the sweep on a
+/// one-thread pool and through `simulate` run after run, recording every step and every 100th.
+fn sweep_overhead(c: &mut Criterion<ProcessCpuTime>) {
+    let v = bmw();
+    let st = SingleTrack::new(&v).expect("st");
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("pool");
+    let mut group = c.benchmark_group("sweep_overhead_cpu");
+    group.sample_size(10);
+    for every in [1, 100] {
+        let spec = RunSpec {
+            solver: SolverSettings {
+                method: Method::Rk4,
+                step: STEP,
+                record_every: every,
+                ..SolverSettings::default()
+            },
+            duration: 2.0,
+            stop: StopEvents::default(),
+            control: Control::Raw(INPUT.to_vec()),
+            footprint: None,
+        };
+        let prepared =
+            Prepared { kind: vdyn::models::ModelKind::St, initial: Initial::Core(CORE), spec: spec.clone() };
+        let vary = [VarySpec::parse("init.v=10..30").expect("vary")];
+        let units = vdyn::UnitContext::default();
+        let sweep = Sweep::new(v.clone(), prepared, &vary, Sampling::Grid, 200, 1, &units).expect("sweep");
+        let speeds: Vec<f64> = (0..200).map(|i| sweep.plan().values(i)[0]).collect();
+        let x0 = |speed: f64| st.init(&[0.0, 0.0, 0.0, speed, 0.0, 0.0, 0.0]).expect("init");
+        group.bench_function(format!("st_200_runs_of_2s_simulate_every_{every}"), |b| {
+            b.iter(|| {
+                speeds.iter().map(|&s| simulate(&st, x0(s), &spec, G).expect("run").rows.len()).sum::<usize>()
+            })
+        });
+        group.bench_function(format!("st_200_runs_of_2s_simulate_last_row_every_{every}"), |b| {
+            b.iter(|| {
+                speeds
+                    .iter()
+                    .map(|&s| simulate_keeping(&st, x0(s), &spec, G, Rows::Last).expect("run").rows.len())
+                    .sum::<usize>()
+            })
+        });
+        group.bench_function(format!("st_200_runs_of_2s_sweep_every_{every}"), |b| {
+            b.iter(|| pool.install(|| vdyn::sweep::run(&sweep, &SweepOptions::default(), &())).members.len())
+        });
+    }
+    group.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().warm_up_time(std::time::Duration::from_millis(500))
@@ -464,4 +555,11 @@ criterion_group! {
         .measurement_time(std::time::Duration::from_secs(3));
     targets = runs_cpu
 }
-criterion_main!(benches, cpu);
+criterion_group! {
+    name = process_cpu;
+    config = Criterion::default().with_measurement(ProcessCpuTime)
+        .warm_up_time(std::time::Duration::from_millis(500))
+        .measurement_time(std::time::Duration::from_secs(3));
+    targets = sweep_overhead
+}
+criterion_main!(benches, cpu, process_cpu);
