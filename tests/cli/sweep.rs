@@ -3,17 +3,16 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used, reason = "tests fail loudly on broken fixtures")]
 
-use crate::util::{fails_with, json, scratch, vdyn};
+use crate::util::{fails_with, json, scratch, text, vdyn};
 
 /// `vdyn sweep args…` must fail with a one-line message naming every needle.
 fn fails(args: &[&str], needles: &[&str]) {
     fails_with(&[&["sweep"], args].concat(), needles);
 }
 
+/// `vdyn sweep args…`, which must succeed: its standard output.
 fn sweep(args: &[&str]) -> String {
-    let out = vdyn().arg("sweep").args(args).output().unwrap();
-    assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
-    String::from_utf8(out.stdout).unwrap()
+    text(&[&["sweep"], args].concat())
 }
 
 /// Straight-line kinematic single-track runs: no steering, constant speed.
