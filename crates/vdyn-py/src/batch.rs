@@ -147,16 +147,17 @@ impl PyBatch {
         let dt = quantity(dt, Some(Dimension::Time), "dt")?;
         let u = float_array(u, "u")?;
         let u = u.cast::<PyArrayDyn<f64>>()?;
-        let shape = u.shape().to_vec();
-        let ok = matches!(shape.as_slice(), [r, c] if *r == n && *c == nu)
+        let shape = u.shape();
+        let ok = matches!(shape, [r, c] if *r == n && *c == nu)
             || (nu * n == shape.iter().product::<usize>() && shape.len() == 1 && n == 1);
         if !ok {
-            return Err(shape_error("u", &shape, n, nu, kind, "inputs"));
+            return Err(shape_error("u", shape, n, nu, kind, "inputs"));
         }
-        // `out` is checked before stepping, so that a bad `out` leaves the batch as it was.
+        // `out` is checked before stepping, so that a bad `out` leaves the batch as it was;
+        // without one, the states go into a new array.
         let out = match out {
             Some(out) => {
-                let array = out.cast::<PyArray2<f64>>().map_err(|_| {
+                let array = out.cast_into::<PyArray2<f64>>().map_err(|_| {
                     errors::input_error(format!("out: expected a float64 array of shape ({n}, {nx})"))
                 })?;
                 if array.shape() != [n, nx] || !array.is_c_contiguous() {
@@ -165,40 +166,43 @@ impl PyBatch {
                         array.shape()
                     )));
                 }
-                Some(array.clone())
+                array
             }
-            None => None,
+            None => PyArray2::zeros(py, [n, nx], false),
         };
         let how = Stepping { method: self.method, substeps, threads: self.threads };
-        {
-            let view = u.try_readonly()?;
-            let values = view.as_slice().map_err(|e| errors::input_error(format!("u: {e}")))?;
-            let inner = &mut self.inner;
-            py.detach(|| inner.step(values, dt, &how)).map_err(errors::from_batch)?;
-        }
-        match out {
-            Some(array) => {
-                {
-                    let mut rw = array.try_readwrite()?;
-                    let slice = rw.as_slice_mut().map_err(|e| errors::input_error(format!("out: {e}")))?;
-                    self.inner.write_states(slice).map_err(errors::from_batch)?;
-                }
-                Ok(array.into_any())
+        let view = u.try_readonly()?;
+        let values = view.as_slice().map_err(|e| errors::input_error(format!("u: {e}")))?;
+        let inner = &mut self.inner;
+        match out.try_readwrite() {
+            // The step and the copy of the states into `out` with the GIL released once.
+            Ok(mut rw) => {
+                let states = rw.as_slice_mut().map_err(|e| errors::input_error(format!("out: {e}")))?;
+                py.detach(|| inner.step(values, dt, &how).and_then(|()| inner.write_states(states)))
+                    .map_err(errors::from_batch)?;
             }
-            None => {
-                let mut values = vec![0.0; n * nx];
-                self.inner.write_states(&mut values).map_err(errors::from_batch)?;
-                Ok(PyArray1::from_vec(py, values).reshape([n, nx])?.into_any())
+            // `out` shares memory with `u`: its states are written once `u` has been read.
+            Err(_) => {
+                py.detach(|| inner.step(values, dt, &how)).map_err(errors::from_batch)?;
+                drop(view);
+                let mut rw = out.try_readwrite()?;
+                let states = rw.as_slice_mut().map_err(|e| errors::input_error(format!("out: {e}")))?;
+                inner.write_states(states).map_err(errors::from_batch)?;
             }
         }
+        Ok(out.into_any())
     }
 
     /// The states, a new (n, nx) float64 array.
     #[getter]
     fn states<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let mut values = vec![0.0; self.n * self.nx()];
-        self.inner.write_states(&mut values).map_err(errors::from_batch)?;
-        Ok(PyArray1::from_vec(py, values).reshape([self.n, self.nx()])?.into_any())
+        let states = PyArray2::zeros(py, [self.n, self.nx()], false);
+        {
+            let mut rw = states.try_readwrite()?;
+            let values = rw.as_slice_mut().map_err(|e| errors::input_error(format!("states: {e}")))?;
+            self.inner.write_states(values).map_err(errors::from_batch)?;
+        }
+        Ok(states.into_any())
     }
 
     /// Which vehicles are done (left the model's domain since their last reset), a new bool array.

@@ -79,6 +79,25 @@ def test_out_is_written_in_place_and_returned():
         b.step(np.zeros((4, 2)), "10 m")
 
 
+def test_out_sharing_memory_with_u_gets_the_states_of_u_as_given():
+    # u is a view of out's first values: the step reads u as it was, then writes the states.
+    x0 = np.array([0, 0, 0.02, 10.0, 0, 0.1, 0.01])
+    buffer = np.zeros(4 * 7)
+    out, u = buffer.reshape(4, 7), buffer[:8].reshape(4, 2)
+    u[:] = [[0.1, 1.0], [0.0, -1.0], [-0.1, 0.5], [0.05, 0.0]]
+    given = u.copy()
+    shared, alone = vdyn.Batch("st", "bmw-320i", 4), vdyn.Batch("st", "bmw-320i", 4)
+    shared.reset(x0)
+    alone.reset(x0)
+    assert shared.step(u, 0.01, out=out) is out
+    assert np.array_equal(out, alone.step(given, 0.01))
+    # A bad out is refused before the step: the states stay as they were.
+    before = shared.states
+    with pytest.raises(vdyn.InputError, match="out: "):
+        shared.step(given, 0.01, out=np.empty((4, 7), dtype=np.float32))
+    assert np.array_equal(shared.states, before)
+
+
 def test_done_vehicles_are_frozen_and_flagged_until_reset():
     b = vdyn.Batch("st", "bmw-320i", 3)
     x0 = np.array([0, 0, 0, 10.0, 0, 0, 0])
