@@ -157,6 +157,83 @@ impl Basics {
     }
 }
 
+/// The keyword arguments `loads` and `limits` share: the vehicle and its CG, the grade, the drag
+/// and hitch loads, and gravity, as Python passed them.
+struct Shared<'a, 'py> {
+    vehicle: Option<&'a Bound<'py, PyAny>>,
+    mass: Option<&'a Bound<'py, PyAny>>,
+    cg_height: Option<&'a Bound<'py, PyAny>>,
+    cg_to_front_axle: Option<&'a Bound<'py, PyAny>>,
+    cg_to_rear_axle: Option<&'a Bound<'py, PyAny>>,
+    grade: Option<&'a Bound<'py, PyAny>>,
+    small_angle: bool,
+    drag: Option<&'a Bound<'py, PyAny>>,
+    drag_height: Option<&'a Bound<'py, PyAny>>,
+    hitch_x: Option<&'a Bound<'py, PyAny>>,
+    hitch_z: Option<&'a Bound<'py, PyAny>>,
+    hitch_height: Option<&'a Bound<'py, PyAny>>,
+    hitch_behind_rear: Option<&'a Bound<'py, PyAny>>,
+    gravity: Option<&'a Bound<'py, PyAny>>,
+}
+
+/// Defines the `#[pyfunction]` `NAME` whose keyword arguments are its own (`name: Type` or
+/// `name: Type = default`) and then the [`Shared`] ones, and which calls
+/// `IMPL(py, shared, own arguments…)`: the one place the shared keywords and their defaults are
+/// written.
+macro_rules! with_shared_keywords {
+    (
+        $(#[$attr:meta])*
+        pub fn $name:ident($($own:ident: $ty:ty $(= $default:expr)?),* $(,)?) => $imp:ident;
+    ) => {
+        $(#[$attr])*
+        #[pyfunction]
+        #[pyo3(signature = (
+            vehicle = None, *, $($own $(= $default)?,)* mass = None, cg_height = None,
+            cg_to_front_axle = None, cg_to_rear_axle = None, grade = None, small_angle = false,
+            drag = None, drag_height = None, hitch_x = None, hitch_z = None, hitch_height = None,
+            hitch_behind_rear = None, gravity = None
+        ))]
+        #[allow(clippy::too_many_arguments, reason = "Python's keyword arguments, one parameter each")]
+        pub fn $name<'py>(
+            py: Python<'py>,
+            vehicle: Option<&Bound<'py, PyAny>>,
+            $($own: $ty,)*
+            mass: Option<&Bound<'py, PyAny>>,
+            cg_height: Option<&Bound<'py, PyAny>>,
+            cg_to_front_axle: Option<&Bound<'py, PyAny>>,
+            cg_to_rear_axle: Option<&Bound<'py, PyAny>>,
+            grade: Option<&Bound<'py, PyAny>>,
+            small_angle: bool,
+            drag: Option<&Bound<'py, PyAny>>,
+            drag_height: Option<&Bound<'py, PyAny>>,
+            hitch_x: Option<&Bound<'py, PyAny>>,
+            hitch_z: Option<&Bound<'py, PyAny>>,
+            hitch_height: Option<&Bound<'py, PyAny>>,
+            hitch_behind_rear: Option<&Bound<'py, PyAny>>,
+            gravity: Option<&Bound<'py, PyAny>>,
+        ) -> PyResult<Bound<'py, PyAny>> {
+            let shared = Shared {
+                vehicle,
+                mass,
+                cg_height,
+                cg_to_front_axle,
+                cg_to_rear_axle,
+                grade,
+                small_angle,
+                drag,
+                drag_height,
+                hitch_x,
+                hitch_z,
+                hitch_height,
+                hitch_behind_rear,
+                gravity,
+            };
+            $imp(py, shared, $($own),*)
+        }
+    };
+}
+
+with_shared_keywords! {
 /// Axle loads of a two-axle vehicle (Gillespie eq. 2-3, 2-4), or static loads on three or more
 /// wheels: the fields of `vdyn loads --json`.
 ///
@@ -177,42 +254,29 @@ impl Basics {
 /// `vdyn loads --wheel ... --json`: `wheel_loads_n` (in the order given),
 /// `statically_determinate`, `law`, `lift_off` (indices, 0-based), `tips`, `resultant_x_m`,
 /// `resultant_y_m`, `tip_accel_g`, `tip_lateral_accel_g`, `tip_grade_deg`, ...
-#[pyfunction]
-#[pyo3(signature = (
-    vehicle = None, *, mass = None, cg_height = None, cg_to_front_axle = None, cg_to_rear_axle = None,
-    grade = None, small_angle = false, ax = None, ay = None, drag = None, drag_height = None,
-    hitch_x = None, hitch_z = None, hitch_height = None, hitch_behind_rear = None, wheels = None,
-    gravity = None
-))]
-#[allow(clippy::too_many_arguments, reason = "the keyword arguments of vdyn loads' options")]
-pub fn loads<'py>(
+    pub fn loads(
+        ax: Option<&Bound<'py, PyAny>> = None,
+        ay: Option<&Bound<'py, PyAny>> = None,
+        wheels: Option<&Bound<'py, PyAny>> = None,
+    ) => loads_with;
+}
+
+/// [`loads`] with its shared keywords gathered in `k`.
+fn loads_with<'py>(
     py: Python<'py>,
-    vehicle: Option<&Bound<'py, PyAny>>,
-    mass: Option<&Bound<'py, PyAny>>,
-    cg_height: Option<&Bound<'py, PyAny>>,
-    cg_to_front_axle: Option<&Bound<'py, PyAny>>,
-    cg_to_rear_axle: Option<&Bound<'py, PyAny>>,
-    grade: Option<&Bound<'py, PyAny>>,
-    small_angle: bool,
+    k: Shared<'_, 'py>,
     ax: Option<&Bound<'py, PyAny>>,
     ay: Option<&Bound<'py, PyAny>>,
-    drag: Option<&Bound<'py, PyAny>>,
-    drag_height: Option<&Bound<'py, PyAny>>,
-    hitch_x: Option<&Bound<'py, PyAny>>,
-    hitch_z: Option<&Bound<'py, PyAny>>,
-    hitch_height: Option<&Bound<'py, PyAny>>,
-    hitch_behind_rear: Option<&Bound<'py, PyAny>>,
     wheels: Option<&Bound<'py, PyAny>>,
-    gravity: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let units = gravity_units(gravity)?;
+    let units = gravity_units(k.gravity)?;
     let given = |v: Option<&Bound<'py, PyAny>>| v.is_some_and(|v| !v.is_none());
     if let Some(w) = wheels.filter(|w| !w.is_none()) {
         let hitch = [
-            ("hitch_x", given(hitch_x)),
-            ("hitch_z", given(hitch_z)),
-            ("hitch_height", given(hitch_height)),
-            ("hitch_behind_rear", given(hitch_behind_rear)),
+            ("hitch_x", given(k.hitch_x)),
+            ("hitch_z", given(k.hitch_z)),
+            ("hitch_height", given(k.hitch_height)),
+            ("hitch_behind_rear", given(k.hitch_behind_rear)),
         ];
         if let Some((name, _)) = hitch.iter().find(|(_, g)| *g) {
             return Err(errors::input_error(format!(
@@ -235,8 +299,8 @@ pub fn loads<'py>(
                 positions.len()
             )));
         }
-        let v = vehicle.filter(|v| !v.is_none()).map(crate::vehicle::resolve).transpose()?;
-        let m = match (optional(mass, Dimension::Mass, "mass", &units)?, v.as_ref().and_then(|v| v.mass)) {
+        let v = k.vehicle.filter(|v| !v.is_none()).map(crate::vehicle::resolve).transpose()?;
+        let m = match (optional(k.mass, Dimension::Mass, "mass", &units)?, v.as_ref().and_then(|v| v.mass)) {
             (Some(m), _) | (None, Some(m)) => m,
             (None, None) => {
                 return Err(errors::input_error(
@@ -244,12 +308,12 @@ pub fn loads<'py>(
                 ));
             }
         };
-        let height = optional(cg_height, Dimension::Length, "cg_height", &units)?
+        let height = optional(k.cg_height, Dimension::Length, "cg_height", &units)?
             .or_else(|| v.as_ref().and_then(|v| v.cg_height));
-        let grade = grade_of(grade, small_angle, &units)?;
+        let grade = grade_of(k.grade, k.small_angle, &units)?;
         let accel = optional(ax, Dimension::Acceleration, "ax", &units)?.unwrap_or(0.0);
         let lateral_accel = optional(ay, Dimension::Acceleration, "ay", &units)?.unwrap_or(0.0);
-        let drag = optional(drag, Dimension::Force, "drag", &units)?.unwrap_or(0.0);
+        let drag = optional(k.drag, Dimension::Force, "drag", &units)?.unwrap_or(0.0);
         let needs_h = accel != 0.0 || lateral_accel != 0.0 || grade.angle != 0.0 || drag != 0.0;
         let cg_height = match height {
             Some(h) => h,
@@ -261,7 +325,7 @@ pub fn loads<'py>(
                 ));
             }
         };
-        let drag_height = match optional(drag_height, Dimension::Length, "drag_height", &units)? {
+        let drag_height = match optional(k.drag_height, Dimension::Length, "drag_height", &units)? {
             Some(l) => l,
             None if drag != 0.0 => {
                 return Err(errors::input_error("drag_height: required when drag is non-zero".to_string()));
@@ -288,13 +352,13 @@ pub fn loads<'py>(
                 .to_string(),
         ));
     }
-    let v = basics(vehicle, mass, cg_height, cg_to_front_axle, cg_to_rear_axle, &units)?;
+    let v = basics(k.vehicle, k.mass, k.cg_height, k.cg_to_front_axle, k.cg_to_rear_axle, &units)?;
     let m = v.require_mass()?;
-    let grade = grade_of(grade, small_angle, &units)?;
+    let grade = grade_of(k.grade, k.small_angle, &units)?;
     let accel = optional(ax, Dimension::Acceleration, "ax", &units)?.unwrap_or(0.0);
     let force = |value, what| optional(value, Dimension::Force, what, &units).map(|f| f.unwrap_or(0.0));
     let (drag, hitch_x, hitch_z) =
-        (force(drag, "drag")?, force(hitch_x, "hitch_x")?, force(hitch_z, "hitch_z")?);
+        (force(k.drag, "drag")?, force(k.hitch_x, "hitch_x")?, force(k.hitch_z, "hitch_z")?);
     let needs_h = accel != 0.0 || grade.angle != 0.0 || drag != 0.0 || hitch_x != 0.0;
     let h = match v.cg_height {
         Some(h) => h,
@@ -306,15 +370,7 @@ pub fn loads<'py>(
             )));
         }
     };
-    let length = |value: Option<&Bound<'py, PyAny>>, what: &str, needed: bool| -> PyResult<f64> {
-        match optional(value, Dimension::Length, what, &units)? {
-            Some(l) => Ok(l),
-            None if needed => {
-                Err(errors::input_error(format!("{what}: required when the load it locates is non-zero")))
-            }
-            None => Ok(0.0),
-        }
-    };
+    let length = |value, what, needed| located(value, what, needed, &units);
     let case = AxleLoadCase {
         mass: m,
         gravity: units.gravity,
@@ -324,14 +380,26 @@ pub fn loads<'py>(
         grade,
         accel,
         drag,
-        drag_height: length(drag_height, "drag_height", drag != 0.0)?,
+        drag_height: length(k.drag_height, "drag_height", drag != 0.0)?,
         hitch_x,
         hitch_z,
-        hitch_height: length(hitch_height, "hitch_height", hitch_x != 0.0)?,
-        hitch_behind_rear: length(hitch_behind_rear, "hitch_behind_rear", hitch_z != 0.0)?,
+        hitch_height: length(k.hitch_height, "hitch_height", hitch_x != 0.0)?,
+        hitch_behind_rear: length(k.hitch_behind_rear, "hitch_behind_rear", hitch_z != 0.0)?,
     };
     let r = axle_loads(&case).map_err(|e| from_statics("loads", e))?;
     result(py, &r, "loads")
+}
+
+/// The length [m] that locates a drag or hitch load (its height, or its distance behind the rear
+/// axle): required when `needed` (the load is non-zero), 0 when not given otherwise.
+fn located(value: Option<&Bound<'_, PyAny>>, what: &str, needed: bool, units: &UnitContext) -> PyResult<f64> {
+    match optional(value, Dimension::Length, what, units)? {
+        Some(l) => Ok(l),
+        None if needed => {
+            Err(errors::input_error(format!("{what}: required when the load it locates is non-zero")))
+        }
+        None => Ok(0.0),
+    }
 }
 
 fn wheels_error(w: &Bound<'_, PyAny>) -> PyErr {
@@ -339,6 +407,7 @@ fn wheels_error(w: &Bound<'_, PyAny>) -> PyErr {
     errors::input_error(format!("wheels: {shown} is not a sequence of (x, y) positions"))
 }
 
+with_shared_keywords! {
 /// Traction, braking and tipping limits for friction coefficient `mu` (Gillespie §2): the fields
 /// of `vdyn limits --json`.
 ///
@@ -354,36 +423,23 @@ fn wheels_error(w: &Bound<'_, PyAny>) -> PyErr {
 /// for `loads`, `rolling_resistance` f_r on the free-rolling axles, or `speed` V for the
 /// vehicle's [road_load] drag ½ ρ C_D A V² and f_r at V; with any of them `external_loads` gives
 /// the values used (SI).
-#[pyfunction]
-#[pyo3(signature = (
-    vehicle = None, *, mu, mass = None, cg_height = None, cg_to_front_axle = None,
-    cg_to_rear_axle = None, grade = None, small_angle = false, drag = None, drag_height = None,
-    hitch_x = None, hitch_z = None, hitch_height = None, hitch_behind_rear = None,
-    rolling_resistance = None, speed = None, gravity = None
-))]
-#[allow(clippy::too_many_arguments, reason = "the keyword arguments of vdyn limits' options")]
-pub fn limits<'py>(
+    pub fn limits(
+        mu: &Bound<'py, PyAny>,
+        rolling_resistance: Option<&Bound<'py, PyAny>> = None,
+        speed: Option<&Bound<'py, PyAny>> = None,
+    ) => limits_with;
+}
+
+/// [`limits`] with its shared keywords gathered in `k`.
+fn limits_with<'py>(
     py: Python<'py>,
-    vehicle: Option<&Bound<'py, PyAny>>,
+    k: Shared<'_, 'py>,
     mu: &Bound<'py, PyAny>,
-    mass: Option<&Bound<'py, PyAny>>,
-    cg_height: Option<&Bound<'py, PyAny>>,
-    cg_to_front_axle: Option<&Bound<'py, PyAny>>,
-    cg_to_rear_axle: Option<&Bound<'py, PyAny>>,
-    grade: Option<&Bound<'py, PyAny>>,
-    small_angle: bool,
-    drag: Option<&Bound<'py, PyAny>>,
-    drag_height: Option<&Bound<'py, PyAny>>,
-    hitch_x: Option<&Bound<'py, PyAny>>,
-    hitch_z: Option<&Bound<'py, PyAny>>,
-    hitch_height: Option<&Bound<'py, PyAny>>,
-    hitch_behind_rear: Option<&Bound<'py, PyAny>>,
     rolling_resistance: Option<&Bound<'py, PyAny>>,
     speed: Option<&Bound<'py, PyAny>>,
-    gravity: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let units = gravity_units(gravity)?;
-    let v = basics(vehicle, mass, cg_height, cg_to_front_axle, cg_to_rear_axle, &units)?;
+    let units = gravity_units(k.gravity)?;
+    let v = basics(k.vehicle, k.mass, k.cg_height, k.cg_to_front_axle, k.cg_to_rear_axle, &units)?;
     let m = v.require_mass()?;
     let h = v.cg_height.ok_or_else(|| {
         errors::input_error(format!(
@@ -395,9 +451,9 @@ pub fn limits<'py>(
     if mu < 0.0 {
         return Err(errors::input_error(format!("mu: {mu} must be ≥ 0")));
     }
-    let grade = grade_of(grade, small_angle, &units)?;
+    let grade = grade_of(k.grade, k.small_angle, &units)?;
     let given = |v: Option<&Bound<'py, PyAny>>| v.is_some_and(|v| !v.is_none());
-    if given(speed) && given(drag) {
+    if given(speed) && given(k.drag) {
         return Err(errors::input_error(
             "speed: give speed= (the drag from the vehicle's [road_load]) or drag=, not both".to_string(),
         ));
@@ -423,18 +479,10 @@ pub fn limits<'py>(
     let force = |value, what| optional(value, Dimension::Force, what, &units).map(|f| f.unwrap_or(0.0));
     let drag = match road {
         Some((d, _)) => d,
-        None => force(drag, "drag")?,
+        None => force(k.drag, "drag")?,
     };
-    let (hitch_x, hitch_z) = (force(hitch_x, "hitch_x")?, force(hitch_z, "hitch_z")?);
-    let length = |value: Option<&Bound<'py, PyAny>>, what: &str, needed: bool| -> PyResult<f64> {
-        match optional(value, Dimension::Length, what, &units)? {
-            Some(l) => Ok(l),
-            None if needed => {
-                Err(errors::input_error(format!("{what}: required when the load it locates is non-zero")))
-            }
-            None => Ok(0.0),
-        }
-    };
+    let (hitch_x, hitch_z) = (force(k.hitch_x, "hitch_x")?, force(k.hitch_z, "hitch_z")?);
+    let length = |value, what, needed| located(value, what, needed, &units);
     let rolling_resistance =
         match (optional(rolling_resistance, Dimension::Dimensionless, "rolling_resistance", &units)?, road) {
             (Some(f), _) if f < 0.0 => {
@@ -446,11 +494,11 @@ pub fn limits<'py>(
         };
     let loads = LimitLoads {
         drag,
-        drag_height: length(drag_height, "drag_height", drag != 0.0)?,
+        drag_height: length(k.drag_height, "drag_height", drag != 0.0)?,
         hitch_x,
         hitch_z,
-        hitch_height: length(hitch_height, "hitch_height", hitch_x != 0.0)?,
-        hitch_behind_rear: length(hitch_behind_rear, "hitch_behind_rear", hitch_z != 0.0)?,
+        hitch_height: length(k.hitch_height, "hitch_height", hitch_x != 0.0)?,
+        hitch_behind_rear: length(k.hitch_behind_rear, "hitch_behind_rear", hitch_z != 0.0)?,
         rolling_resistance,
     };
     let case = LimitCase {
