@@ -1100,6 +1100,43 @@ mod tests {
         assert!((umean - 20.0).abs() < 0.35, "{umean}");
     }
 
+    /// An observer that reads every row, as `vdyn sweep --keep-runs` does.
+    struct ReadsRows;
+
+    impl SweepObserver for ReadsRows {
+        fn finished(&self, _index: usize, run: &Recorded) -> Result<(), String> {
+            assert!(run.rows.len() > 1, "every row is kept");
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn members_keeping_their_last_row_give_the_summary_of_members_keeping_every_row() {
+        // The double lane change (the driver, its course and cones) at speeds from 40 to 90 km/h
+        // and two masses, one row every step.
+        let path =
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/scenarios/iso3888-2-lane-change.toml");
+        let units = UnitContext::default();
+        let (vehicle, mut prepared) = crate::sim::job::load_scenario(&path, &units).unwrap();
+        prepared.spec.duration = 3.0;
+        prepared.spec.solver.record_every = 1;
+        let vary = [
+            VarySpec::parse("init.v=40km/h..90km/h").unwrap(),
+            VarySpec::parse("vehicle.mass=1000kg..1500kg").unwrap(),
+        ];
+        let sweep = Sweep::new(vehicle, prepared, &vary, Sampling::Grid, 2, 1, &units).unwrap();
+        let all = run(&sweep, &SweepOptions::default(), &ReadsRows);
+        let last = run(&sweep, &SweepOptions::default(), &());
+        assert_eq!(all, last);
+        assert_eq!(all.to_csv(), last.to_csv());
+        let ok: Vec<&MemberRun> = all.members.iter().filter_map(|m| m.outcome.as_ref().ok()).collect();
+        assert_eq!(ok.len(), 4);
+        assert!(
+            ok.iter().any(|r| r.summary.cones_hit > 0)
+                && ok.iter().all(|r| r.summary.max_path_error_m.is_some())
+        );
+    }
+
     #[test]
     fn bad_plans_are_refused() {
         assert!(SweepPlan::new(vec![var("init.v", 0.0, 1.0)], Sampling::Grid, 0, 0).is_err());
