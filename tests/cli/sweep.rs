@@ -3,17 +3,16 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used, reason = "tests fail loudly on broken fixtures")]
 
-use crate::util::{fails_with, json, scratch, vdyn};
+use crate::util::{fails_with, json, scratch, text, vdyn};
 
 /// `vdyn sweep args…` must fail with a one-line message naming every needle.
 fn fails(args: &[&str], needles: &[&str]) {
     fails_with(&[&["sweep"], args].concat(), needles);
 }
 
+/// `vdyn sweep args…`, which must succeed: its standard output.
 fn sweep(args: &[&str]) -> String {
-    let out = vdyn().arg("sweep").args(args).output().unwrap();
-    assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
-    String::from_utf8(out.stdout).unwrap()
+    text(&[&["sweep"], args].concat())
 }
 
 /// Straight-line kinematic single-track runs: no steering, constant speed.
@@ -134,6 +133,18 @@ fn keep_runs_writes_each_run_and_sweep_files_work() {
     let first = std::fs::read_to_string(runs.join("run-000000.csv")).unwrap();
     assert!(first.starts_with("t,"));
     assert!(runs.join("run-000001.csv").exists());
+
+    // Without --keep-runs the runs keep no table, only their last row: the summary is the same
+    // byte for byte, and its final state is the last row of each kept run.
+    let mut args = vec!["--model", "st", "--vehicle", "bmw-320i", "--init", "0,0,0,20,0,0,0"];
+    args.extend(["--input", "0.05,0.5", "--duration", "1.5", "--vary", "init.v=10..20", "--runs", "3"]);
+    let summary = sweep(&args);
+    args.extend(["--keep-runs", runs.to_str().unwrap()]);
+    assert_eq!(sweep(&args), summary);
+    for (i, x) in column(&summary, "final.x").iter().enumerate() {
+        let run = std::fs::read_to_string(runs.join(format!("run-{i:06}.csv"))).unwrap();
+        assert_eq!(&column(&run, "x").last().unwrap().parse::<f64>().unwrap(), &x.parse::<f64>().unwrap());
+    }
 
     let scenario = dir.join("straight.toml");
     let repo = env!("CARGO_MANIFEST_DIR");
