@@ -67,7 +67,7 @@
 //! `ZeroDivisionError` (see `vdyn simulate` with `sine-with-dwell.toml` and `model = "mb"`).
 //!
 //! Arithmetic: by default ([`Arithmetic::Fast`]) the four tires are evaluated together, lane by
-//! lane ([`TireModel::forces_xy_lanes`](crate::tire::TireModel::forces_xy_lanes); for CommonRoad's PAC2002
+//! lane ([`TireModel::forces_xy_lanes`]; for CommonRoad's PAC2002
 //! [`crate::tire::pac2002::forces_lanes`], with cos(atan x) as 1/√(1 + x²) in the combined-slip
 //! weights), and so are the arctangents of the four slip angles and the body slip angle and the
 //! sines and cosines of the eight angles the equations take ([`crate::lanes`]): one vector kernel
