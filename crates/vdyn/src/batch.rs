@@ -32,6 +32,7 @@
 //! ```
 
 use crate::integrate::{euler_step, rk4_step};
+use crate::lane_engine::{self, Engine, EngineError, LaneRows};
 use crate::models::{
     AnyModel, ModelError, StateVector, VehicleModel, ks::KinematicSingleTrack,
     kst::KinematicSingleTrackTrailer, mb::MultiBody, pm::PointMass, rigid6::RigidBody6, st::SingleTrack,
@@ -77,6 +78,9 @@ pub enum BatchError {
     /// A model could not be built.
     #[error(transparent)]
     Model(#[from] ModelError),
+    /// `VDYN_SIMD` names no engine this CPU can run.
+    #[error(transparent)]
+    Engine(#[from] EngineError),
 }
 
 pub use crate::integrate::FixedStep;
@@ -111,11 +115,52 @@ pub trait StateDomain: VehicleModel {
     fn in_domain(&self, x: &Self::State) -> bool {
         x.as_ref().iter().all(|v| v.is_finite())
     }
+
+    /// Steps `rows` on the lane engine ([`crate::lane_engine`]) and returns true, or returns
+    /// false with nothing stepped when the model has no lane form (the default) or these models
+    /// cannot run lane-wise (e.g. the parity arithmetic); the caller then steps them one by one.
+    /// A model with a lane form overrides this with a call of [`crate::lane_engine::step_rows`].
+    fn step_lanes(rows: LaneRows<'_, Self>) -> bool
+    where
+        Self: Sized,
+    {
+        let _ = rows;
+        false
+    }
+
+    /// Whether [`StateDomain::step_lanes`] steps rows of these models (one shared, or one per
+    /// row): false by default; [`crate::lane_engine::supported`] for a model with a lane form.
+    fn lanes_supported(models: &[Self]) -> bool
+    where
+        Self: Sized,
+    {
+        let _ = models;
+        false
+    }
 }
 
 impl StateDomain for PointMass {}
-impl StateDomain for KinematicSingleTrack {}
-impl StateDomain for SingleTrack {}
+
+impl StateDomain for KinematicSingleTrack {
+    fn step_lanes(rows: LaneRows<'_, Self>) -> bool {
+        lane_engine::step_rows::<lane_engine::KsLanes, 5, 2>(rows)
+    }
+
+    fn lanes_supported(models: &[Self]) -> bool {
+        lane_engine::supported::<lane_engine::KsLanes, 5, 2>(models)
+    }
+}
+
+impl StateDomain for SingleTrack {
+    fn step_lanes(rows: LaneRows<'_, Self>) -> bool {
+        lane_engine::step_rows::<lane_engine::StLanes, 7, 2>(rows)
+    }
+
+    fn lanes_supported(models: &[Self]) -> bool {
+        lane_engine::supported::<lane_engine::StLanes, 7, 2>(models)
+    }
+}
+
 impl<T: crate::tire::TireModel> StateDomain for SingleTrackDrift<T> {}
 impl<T: crate::tire::TireModel> StateDomain for SingleTrackNonlinear<T> {}
 impl StateDomain for RigidBody6 {}
@@ -124,6 +169,14 @@ impl StateDomain for RigidBody6 {}
 impl StateDomain for KinematicSingleTrackTrailer {
     fn in_domain(&self, x: &[f64; 6]) -> bool {
         x.iter().all(|v| v.is_finite()) && x[5].abs() < FRAC_PI_2
+    }
+
+    fn step_lanes(rows: LaneRows<'_, Self>) -> bool {
+        lane_engine::step_rows::<lane_engine::KstLanes, 6, 2>(rows)
+    }
+
+    fn lanes_supported(models: &[Self]) -> bool {
+        lane_engine::supported::<lane_engine::KstLanes, 6, 2>(models)
     }
 }
 
@@ -141,6 +194,8 @@ pub struct Batch<M: StateDomain> {
     models: Vec<M>,
     states: Vec<M::State>,
     done: Vec<bool>,
+    /// The engine of the models that have a lane form.
+    engine: Engine,
 }
 
 impl<M: StateDomain + Clone> Batch<M> {
@@ -149,7 +204,12 @@ impl<M: StateDomain + Clone> Batch<M> {
         if n == 0 {
             return Err(BatchError::Invalid { name: "n", value: 0.0, expected: "at least one vehicle" });
         }
-        Ok(Batch { models: vec![model], states: vec![M::State::zeros(); n], done: vec![false; n] })
+        Ok(Batch {
+            models: vec![model],
+            states: vec![M::State::zeros(); n],
+            done: vec![false; n],
+            engine: Engine::from_env()?,
+        })
     }
 }
 
@@ -160,7 +220,26 @@ impl<M: StateDomain> Batch<M> {
         if n == 0 {
             return Err(BatchError::Models("per-vehicle models: the list is empty".to_string()));
         }
-        Ok(Batch { models, states: vec![M::State::zeros(); n], done: vec![false; n] })
+        Ok(Batch {
+            models,
+            states: vec![M::State::zeros(); n],
+            done: vec![false; n],
+            engine: Engine::from_env()?,
+        })
+    }
+
+    /// The engine that steps the batch: the lane engine at the best level of the CPU, or what
+    /// `VDYN_SIMD` chose when the batch was built ([`Engine::from_env`]). Models without a lane
+    /// form, and those in the parity arithmetic, are stepped by the scalar engine whatever it says.
+    pub fn engine(&self) -> Engine {
+        self.engine
+    }
+
+    /// Chooses the engine (to compare them, or to force a dispatch level). Every vehicle's
+    /// numbers agree between the engines within 10⁻¹² relative (bit for bit between the dispatch
+    /// levels of the lane engine); see [`crate::lane_engine`].
+    pub fn set_engine(&mut self, engine: Engine) {
+        self.engine = engine;
     }
 
     /// Number of vehicles.
@@ -234,6 +313,12 @@ impl<M: StateDomain> Batch<M> {
         let shared = self.models.len() == 1;
         let models = &self.models;
         let (method, substeps) = (how.method, how.substeps);
+        if let Engine::Lanes(level) = self.engine
+            && M::lanes_supported(models)
+        {
+            self.step_lanes(u, h, substeps, method, level, threads);
+            return Ok(());
+        }
         // Every row is independent: its model, state, done flag and input. Rows are taken in
         // pairs, whose RK4 stages are interleaved (two independent dependency chains for the
         // out-of-order core); a row on its own, or beside one that is done, is stepped alone.
@@ -280,6 +365,38 @@ impl<M: StateDomain> Batch<M> {
                 .for_each(|(c, ((states, done), u))| step_rows(c * rows, states, done, u));
         }
         Ok(())
+    }
+
+    /// [`Batch::step`] on the lane engine: chunks of whole groups on the threads (a row's numbers
+    /// do not depend on its group, so neither on the chunking).
+    fn step_lanes(
+        &mut self,
+        u: &[f64],
+        h: f64,
+        substeps: usize,
+        method: FixedStep,
+        level: lane_engine::Level,
+        threads: usize,
+    ) {
+        let nu = M::Input::LEN;
+        let models = &self.models;
+        let step = |first: usize, states: &mut [M::State], done: &mut [bool], u: &[f64]| {
+            M::step_lanes(LaneRows { models, first, states, done, u, h, substeps, method, level })
+        };
+        if threads <= 1 {
+            step(0, &mut self.states, &mut self.done, u);
+        } else {
+            let rows = self.len().div_ceil(threads * 4).next_multiple_of(lane_engine::W);
+            self.states
+                .par_chunks_mut(rows)
+                .zip(self.done.par_chunks_mut(rows))
+                .zip(u.par_chunks(rows * nu))
+                .enumerate()
+                .with_max_len(1)
+                .for_each(|(c, ((states, done), u))| {
+                    step(c * rows, states, done, u);
+                });
+        }
     }
 
     /// Copies the states into `out` (`n × nx`).
@@ -545,10 +662,12 @@ mod tests {
     }
 
     /// Each vehicle of a batch follows exactly the trajectory of the scalar RK4 step repeated
-    /// with the same step h, whatever the thread count. (`integrate_fixed` is not the oracle:
-    /// its last step is t_end − t, which can differ from h by an ulp.)
+    /// with the same step h, whatever the thread count, on the scalar engine; within 1e-12
+    /// (relative, or absolute below 1) on the lane engine at every dispatch level.
+    /// (`integrate_fixed` is not the oracle: its last step is t_end − t, which can differ from
+    /// h by an ulp.)
     #[test]
-    fn rows_match_the_scalar_integrator_bit_for_bit_on_any_thread_count() {
+    fn rows_match_the_scalar_integrator_on_any_thread_count() {
         let model = SingleTrack::new(&bmw()).unwrap();
         let n = 701; // odd: a row without a partner at the end of the batch
         let x0: Vec<f64> = (0..n)
@@ -571,17 +690,31 @@ mod tests {
             }
             want.extend(y);
         }
-        for threads in [1, 2, 3, 0] {
-            let mut b = Batch::new(model, n).unwrap();
-            b.reset(&x0, None).unwrap();
-            let how = Stepping { method: FixedStep::Rk4, substeps, threads };
-            for _ in 0..steps {
-                b.step(&u, dt, &how).unwrap();
+        let engines = std::iter::once(Engine::Scalar)
+            .chain(lane_engine::Level::ALL.into_iter().filter(|l| l.available()).map(Engine::Lanes));
+        for engine in engines {
+            for threads in [1, 2, 3, 0] {
+                let mut b = Batch::new(model, n).unwrap();
+                b.set_engine(engine);
+                b.reset(&x0, None).unwrap();
+                let how = Stepping { method: FixedStep::Rk4, substeps, threads };
+                for _ in 0..steps {
+                    b.step(&u, dt, &how).unwrap();
+                }
+                let mut got = vec![0.0; n * 7];
+                b.write_states(&mut got).unwrap();
+                if engine == Engine::Scalar {
+                    assert_eq!(got, want, "threads = {threads}");
+                } else {
+                    for (i, (a, b)) in got.iter().zip(&want).enumerate() {
+                        assert!(
+                            (a - b).abs() <= 1e-12 * b.abs().max(1.0),
+                            "{engine:?}, {threads} threads, [{i}]: {a} against {b}"
+                        );
+                    }
+                }
+                assert!(b.done().iter().all(|d| !d));
             }
-            let mut got = vec![0.0; n * 7];
-            b.write_states(&mut got).unwrap();
-            assert_eq!(got, want, "threads = {threads}");
-            assert!(b.done().iter().all(|d| !d));
         }
     }
 

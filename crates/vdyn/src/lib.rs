@@ -30,6 +30,7 @@ pub mod batch;
 pub mod frames;
 pub mod integrate;
 pub mod kinematics;
+pub mod lane_engine;
 pub mod lanes;
 pub mod math;
 pub mod models;

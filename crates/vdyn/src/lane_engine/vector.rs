@@ -1,0 +1,207 @@
+//! [`V`], `[f64; W]` with lane-wise arithmetic, and [`Mask`], its comparisons: plain loops over
+//! arrays that LLVM turns into vector instructions at each dispatch level.
+
+use super::W;
+use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
+
+/// One `f64` per lane.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct V(pub [f64; W]);
+
+/// One flag per lane, as all-ones or all-zero 64-bit words (so that [`select`] is a bit blend).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Mask(pub [u64; W]);
+
+macro_rules! binary {
+    ($trait:ident, $f:ident, $op:tt) => {
+        impl $trait for V {
+            type Output = V;
+            #[inline(always)]
+            fn $f(self, rhs: V) -> V {
+                let mut out = self.0;
+                for (o, r) in out.iter_mut().zip(rhs.0) {
+                    *o $op r;
+                }
+                V(out)
+            }
+        }
+    };
+}
+
+binary!(Add, add, +=);
+binary!(Sub, sub, -=);
+binary!(Mul, mul, *=);
+binary!(Div, div, /=);
+
+impl Neg for V {
+    type Output = V;
+    #[inline(always)]
+    fn neg(self) -> V {
+        self.map(|x| -x)
+    }
+}
+
+macro_rules! compare {
+    ($(#[$doc:meta] $f:ident $op:tt),*) => {
+        $(
+            #[$doc]
+            #[inline(always)]
+            pub fn $f(self, rhs: V) -> Mask {
+                let mut out = [0u64; W];
+                for ((o, a), b) in out.iter_mut().zip(self.0).zip(rhs.0) {
+                    *o = 0u64.wrapping_sub(u64::from(a $op b));
+                }
+                Mask(out)
+            }
+        )*
+    };
+}
+
+impl V {
+    /// Every lane `x`.
+    #[inline(always)]
+    pub fn splat(x: f64) -> V {
+        V([x; W])
+    }
+
+    /// `f` of every lane.
+    #[inline(always)]
+    pub fn map(self, f: impl Fn(f64) -> f64) -> V {
+        let mut out = self.0;
+        for o in out.iter_mut() {
+            *o = f(*o);
+        }
+        V(out)
+    }
+
+    /// |x| of every lane.
+    #[inline(always)]
+    pub fn abs(self) -> V {
+        self.map(f64::abs)
+    }
+
+    /// The lane-wise [`f64::min`] (a NaN operand gives the other).
+    #[inline(always)]
+    pub fn min(self, rhs: V) -> V {
+        let mut out = self.0;
+        for (o, r) in out.iter_mut().zip(rhs.0) {
+            *o = o.min(r);
+        }
+        V(out)
+    }
+
+    /// x clamped to [lo, hi] as [`f64::clamp`] does (below lo gives lo, then above hi gives hi;
+    /// NaN stays NaN), without its panic when lo > hi.
+    #[inline(always)]
+    pub fn clamp(self, lo: V, hi: V) -> V {
+        let x = select(self.lt(lo), lo, self);
+        select(x.gt(hi), hi, x)
+    }
+
+    /// (sin x, cos x) of every lane ([`crate::lanes::sin_cos`]).
+    #[inline(always)]
+    pub fn sin_cos(self) -> (V, V) {
+        let (s, c) = crate::lanes::sin_cos(self.0);
+        (V(s), V(c))
+    }
+
+    /// atan x of every lane ([`crate::lanes::atan`]).
+    #[inline(always)]
+    pub fn atan(self) -> V {
+        V(crate::lanes::atan(self.0))
+    }
+
+    /// tan x = sin x / cos x of every lane.
+    #[inline(always)]
+    pub fn tan(self) -> V {
+        let (s, c) = self.sin_cos();
+        s / c
+    }
+
+    compare!(
+        /// x < y lane by lane.
+        lt <,
+        /// x ≤ y lane by lane.
+        le <=,
+        /// x > y lane by lane.
+        gt >,
+        /// x ≥ y lane by lane.
+        ge >=
+    );
+}
+
+/// `a` in the lanes of `m`, `b` in the others.
+#[inline(always)]
+pub fn select(m: Mask, a: V, b: V) -> V {
+    let mut out = [0.0; W];
+    for (((o, m), a), b) in out.iter_mut().zip(m.0).zip(a.0).zip(b.0) {
+        *o = f64::from_bits((a.to_bits() & m) | (b.to_bits() & !m));
+    }
+    V(out)
+}
+
+impl Mask {
+    /// No lane.
+    #[inline(always)]
+    pub fn none() -> Mask {
+        Mask([0; W])
+    }
+
+    /// Every lane.
+    #[inline(always)]
+    pub fn all() -> Mask {
+        Mask([u64::MAX; W])
+    }
+
+    /// Whether any lane is set (one reduction over the group, no short circuit).
+    #[inline(always)]
+    pub fn any(self) -> bool {
+        self.0.iter().fold(0, |a, &m| a | m) != 0
+    }
+
+    /// Whether lane `k` is set (false beyond the last lane).
+    #[inline(always)]
+    pub fn lane(self, k: usize) -> bool {
+        self.0.get(k).is_some_and(|&m| m != 0)
+    }
+
+    /// Sets or clears lane `k` (nothing beyond the last lane).
+    #[inline(always)]
+    pub fn set(&mut self, k: usize, on: bool) {
+        if let Some(m) = self.0.get_mut(k) {
+            *m = 0u64.wrapping_sub(u64::from(on));
+        }
+    }
+}
+
+impl BitAnd for Mask {
+    type Output = Mask;
+    #[inline(always)]
+    fn bitand(self, rhs: Mask) -> Mask {
+        let mut out = self.0;
+        for (o, r) in out.iter_mut().zip(rhs.0) {
+            *o &= r;
+        }
+        Mask(out)
+    }
+}
+
+impl BitOr for Mask {
+    type Output = Mask;
+    #[inline(always)]
+    fn bitor(self, rhs: Mask) -> Mask {
+        let mut out = self.0;
+        for (o, r) in out.iter_mut().zip(rhs.0) {
+            *o |= r;
+        }
+        Mask(out)
+    }
+}
+
+impl Not for Mask {
+    type Output = Mask;
+    #[inline(always)]
+    fn not(self) -> Mask {
+        Mask(self.0.map(|m| !m))
+    }
+}
