@@ -5,6 +5,9 @@
 //! The 10 s runs are timed twice: in wall time (`rk4_10s_at_1ms`) and in the benchmark thread's
 //! CPU time (`rk4_10s_at_1ms_cpu`), which the other work of a shared machine does not inflate.
 //!
+//! `batch_st_4096_cpu` steps a batch of 4096 `st` vehicles on the scalar engine and on the lane
+//! engine at each dispatch level, in CPU time.
+//!
 //! Run: `cargo bench -p vdyn-bench --bench hot_path` (or `-- rk4_10s_at_1ms_cpu` for one group).
 //! Report ratios against the baseline measured in the same run (the machine is shared):
 //! `docs/performance.md` records them.
@@ -451,6 +454,88 @@ fn sweep(c: &mut Criterion) {
     group.finish();
 }
 
+/// `Batch::step` of 4096 `st` vehicles (speeds 10–30 m/s, or 0–2 m/s through the low-speed band),
+/// RK4 at 1 ms, 10 substeps a call, one thread, in CPU time: the scalar engine against the lane
+/// engine at each dispatch level this CPU has, with one shared model and with a model per
+/// vehicle (masses 1000–1600 kg). Each iteration resets the states, so that every one steps the
+/// same vehicles.
+fn batch_cpu(c: &mut Criterion<ThreadCpuTime>) {
+    use vdyn::batch::{Batch, Stepping};
+    use vdyn::lane_engine::{Engine, Level};
+    let v = bmw();
+    let st = SingleTrack::new(&v).expect("st");
+    let n = 4096;
+    let substeps = 10;
+    let x0 = |lo: f64, hi: f64| -> Vec<f64> {
+        (0..n)
+            .flat_map(|i| {
+                let s = i as f64 / (n - 1) as f64;
+                [0.0, 0.0, 0.02 * (s - 0.5), lo + (hi - lo) * s, 0.0, 0.0, 0.0]
+            })
+            .collect()
+    };
+    let u: Vec<f64> = (0..n).flat_map(|i| [0.05 * ((i % 5) as f64 - 2.0), 0.5]).collect();
+    let per_vehicle: Vec<SingleTrack> =
+        (0..n).map(|i| SingleTrack { mass: 1000.0 + 600.0 * (i as f64 / n as f64), ..st }).collect();
+    let mut engines = vec![("scalar", Engine::Scalar)];
+    engines.extend(Level::ALL.into_iter().filter(|l| l.available()).map(|l| (l.name(), Engine::Lanes(l))));
+    // In this optimised build (the vectorised clones), before timing: every level gives the
+    // same bits, and agrees with the scalar engine within 1e-12.
+    for (lo, hi) in [(10.0, 30.0), (0.0, 2.0)] {
+        let x0 = x0(lo, hi);
+        let states = |engine: Engine| {
+            let mut b = Batch::per_vehicle(per_vehicle.clone()).expect("batch");
+            b.set_engine(engine);
+            b.reset(&x0, None).expect("reset");
+            for _ in 0..20 {
+                b.step(&u, 0.01, &Stepping { method: FixedStep::Rk4, substeps, threads: 1 }).expect("step");
+            }
+            let mut out = vec![0.0; x0.len()];
+            b.write_states(&mut out).expect("states");
+            out
+        };
+        let reference = states(Engine::Scalar);
+        let base = states(Engine::Lanes(Level::Baseline));
+        for (&(name, engine), _) in engines.iter().zip(0..) {
+            let got = states(engine);
+            if engine != Engine::Scalar {
+                assert!(got.iter().zip(&base).all(|(a, b)| a.to_bits() == b.to_bits()), "{name}: other bits");
+            }
+            let worst =
+                got.iter().zip(&reference).map(|(a, b)| (a - b).abs() / b.abs().max(1.0)).fold(0.0, f64::max);
+            assert!(worst <= 1e-12, "{name}: {worst:e} from the scalar engine");
+            eprintln!("batch_st_4096: {name}, speeds {lo}..{hi} m/s: worst difference from scalar {worst:e}");
+        }
+    }
+    let mut group = c.benchmark_group("batch_st_4096_cpu");
+    group.sample_size(20);
+    group.throughput(Throughput::Elements((n * substeps) as u64));
+    let how = Stepping { method: FixedStep::Rk4, substeps, threads: 1 };
+    for (speeds, lo, hi) in [("", 10.0, 30.0), ("_low_speed", 0.0, 2.0)] {
+        let x0 = x0(lo, hi);
+        for (name, engine) in &engines {
+            for (params, models) in [("shared", vec![st]), ("per_vehicle", per_vehicle.clone())] {
+                if speeds == "_low_speed" && params == "per_vehicle" {
+                    continue;
+                }
+                let mut batch = Batch::per_vehicle(models).expect("batch");
+                if batch.len() == 1 {
+                    batch = Batch::new(st, n).expect("batch");
+                }
+                batch.set_engine(*engine);
+                group.bench_function(format!("{name}_{params}{speeds}"), |b| {
+                    b.iter(|| {
+                        batch.reset(&x0, None).expect("reset");
+                        batch.step(black_box(&u), 0.01, &how).expect("step");
+                        batch.done().len()
+                    })
+                });
+            }
+        }
+    }
+    group.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().warm_up_time(std::time::Duration::from_millis(500))
@@ -462,6 +547,6 @@ criterion_group! {
     config = Criterion::default().with_measurement(ThreadCpuTime)
         .warm_up_time(std::time::Duration::from_millis(500))
         .measurement_time(std::time::Duration::from_secs(3));
-    targets = runs_cpu
+    targets = runs_cpu, batch_cpu
 }
 criterion_main!(benches, cpu);

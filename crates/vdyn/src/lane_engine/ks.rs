@@ -37,6 +37,7 @@ pub struct KinematicParams {
 }
 
 impl KinematicParams {
+    #[inline(always)]
     fn of(
         limits: [&InputLimits; W],
         gear: [crate::models::Gear; W],
@@ -80,6 +81,7 @@ impl LaneModel<5, 2> for KsLanes {
         model.low_speed == first.low_speed
     }
 
+    #[inline(always)]
     fn params(m: [&KinematicSingleTrack; W]) -> KinematicParams {
         KinematicParams::of(
             m.map(|m| &m.limits),
@@ -110,6 +112,7 @@ impl LaneModel<6, 2> for KstLanes {
         model.low_speed == first.low_speed
     }
 
+    #[inline(always)]
     fn params(m: [&KinematicSingleTrackTrailer; W]) -> KinematicParams {
         KinematicParams::of(
             m.map(|m| &m.limits),

@@ -50,19 +50,19 @@ pub(super) struct Limits {
 }
 
 impl Limits {
+    #[inline(always)]
     pub(super) fn of(l: [&crate::models::constraints::InputLimits; W]) -> Limits {
-        let v = |f: &dyn Fn(&crate::models::constraints::InputLimits) -> f64| V(l.map(f));
         Limits {
-            steer_min: v(&|l| l.steer_min),
-            steer_max: v(&|l| l.steer_max),
-            rate_min: v(&|l| l.steer_rate_min),
-            rate_max: v(&|l| l.steer_rate_max),
-            accel_max: v(&|l| l.accel_max),
-            neg_accel_max: v(&|l| -l.accel_max),
-            accel_switch: v(&|l| l.accel_max * l.switch_speed),
-            speed_min: v(&|l| l.speed_min),
-            speed_max: v(&|l| l.speed_max),
-            switch_speed: v(&|l| l.switch_speed),
+            steer_min: lanes(&l, |l| l.steer_min),
+            steer_max: lanes(&l, |l| l.steer_max),
+            rate_min: lanes(&l, |l| l.steer_rate_min),
+            rate_max: lanes(&l, |l| l.steer_rate_max),
+            accel_max: lanes(&l, |l| l.accel_max),
+            neg_accel_max: lanes(&l, |l| -l.accel_max),
+            accel_switch: lanes(&l, |l| l.accel_max * l.switch_speed),
+            speed_min: lanes(&l, |l| l.speed_min),
+            speed_max: lanes(&l, |l| l.speed_max),
+            switch_speed: lanes(&l, |l| l.switch_speed),
         }
     }
 
@@ -110,6 +110,7 @@ pub(super) struct Longitudinal {
 }
 
 impl Longitudinal {
+    #[inline(always)]
     pub(super) fn of(
         limits: [&crate::models::constraints::InputLimits; W],
         gear: [crate::models::Gear; W],
@@ -301,24 +302,25 @@ impl LaneModel<7, 2> for StLanes {
         model.arithmetic == Arithmetic::Fast && model.low_speed == first.low_speed
     }
 
+    #[inline(always)]
     fn params(m: [&SingleTrack; W]) -> StParams {
-        let v = |f: &dyn Fn(&SingleTrack) -> f64| V(m.map(f));
+        let v = |f: fn(&SingleTrack) -> f64| lanes(&m, f);
         StParams {
             limits: Limits::of(m.map(|m| &m.limits)),
             long: Longitudinal::of(m.map(|m| &m.limits), m.map(|m| m.gear), m.map(|m| m.grade)),
-            mu: v(&|m| m.mu),
-            mass: v(&|m| m.mass),
-            yaw_inertia: v(&|m| m.yaw_inertia),
-            c_sf: v(&|m| m.c_sf),
-            c_sr: v(&|m| m.c_sr),
-            lf: v(&|m| m.lf),
-            lr: v(&|m| m.lr),
-            lf2: v(&|m| m.lf * m.lf),
-            lr2: v(&|m| m.lr * m.lr),
-            h: v(&|m| m.h),
-            lwb: v(&|m| m.lf + m.lr),
-            yaw_gain: v(&|m| m.mu * m.mass / (m.yaw_inertia * (m.lf + m.lr))),
-            slip_gain: v(&|m| m.mu / (m.lf + m.lr)),
+            mu: v(|m| m.mu),
+            mass: v(|m| m.mass),
+            yaw_inertia: v(|m| m.yaw_inertia),
+            c_sf: v(|m| m.c_sf),
+            c_sr: v(|m| m.c_sr),
+            lf: v(|m| m.lf),
+            lr: v(|m| m.lr),
+            lf2: v(|m| m.lf * m.lf),
+            lr2: v(|m| m.lr * m.lr),
+            h: v(|m| m.h),
+            lwb: v(|m| m.lf + m.lr),
+            yaw_gain: v(|m| m.mu * m.mass / (m.yaw_inertia * (m.lf + m.lr))),
+            slip_gain: v(|m| m.mu / (m.lf + m.lr)),
             commonroad: m[0].low_speed == LowSpeed::CommonRoad,
         }
     }
@@ -356,6 +358,12 @@ impl LaneModel<7, 2> for StLanes {
     fn in_domain(_: &StParams, x: &[V; 7]) -> Mask {
         finite(x)
     }
+}
+
+/// One parameter of each of `W` models, in lanes.
+#[inline(always)]
+pub(super) fn lanes<T>(models: &[&T; W], f: impl Fn(&T) -> f64) -> V {
+    V(std::array::from_fn(|k| f(models[k])))
 }
 
 /// The lanes whose every component is finite.
