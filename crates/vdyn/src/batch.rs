@@ -236,7 +236,7 @@ impl<M: StateDomain> Batch<M> {
     }
 
     /// Chooses the engine (to compare them, or to force a dispatch level). Every vehicle's
-    /// numbers agree between the engines within 10⁻¹² relative (bit for bit between the dispatch
+    /// numbers agree between the engines within 10⁻¹² of the state's largest component (bit for bit between the dispatch
     /// levels of the lane engine); see [`crate::lane_engine`].
     pub fn set_engine(&mut self, engine: Engine) {
         self.engine = engine;

@@ -31,7 +31,7 @@
 //! arctangent (the scalar `st` uses the same `sin_cos` kernel, so above its low-speed band the
 //! two engines agree bit for bit; elsewhere the platform's `libm` and the lane kernels differ by
 //! at most 2 ulp per call, and the tests bound the difference of whole steps by
-//! 10⁻¹² · max(|x|, the state's scale)). Models in [`crate::models::Arithmetic::Parity`] stay
+//! 10⁻¹² · max(‖x‖∞, 1), the state's largest component setting its scale). Models in [`crate::models::Arithmetic::Parity`] stay
 //! on the scalar engine, as do the models without a lane form (`pm`, `std`, `stn`, `mb`,
 //! `rigid6`) and DOPRI5.
 //!

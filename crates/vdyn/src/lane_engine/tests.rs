@@ -39,13 +39,21 @@ fn scalar<M: StateDomain>(
     true
 }
 
-/// |a − b| ≤ 1e-12 · max(|b|, 1) component by component (the states' scale is 1 in SI: m, rad,
-/// m/s).
+/// |a − b| ≤ 1e-12 · max(‖b‖∞, 1) component by component: the state's scale is its largest
+/// component, or 1 (SI: m, rad, m/s). A step's rounding differences grow with the coupled
+/// state, not with each component alone: a run beyond the step's stability limit (CommonRoad's
+/// switch at 0.1 m/s, whose fastest mode is about −4000 1/s, at a 10 ms step) blows up to yaw
+/// rates of 10⁸ rad/s while a position stays at 10⁻³ m, and the 1-ulp differences of the
+/// derivatives (checked below) reach that position as 10⁻¹⁰ m.
 fn close(a: &[f64], b: &[f64]) -> Result<(), String> {
+    let scale = b.iter().fold(1.0_f64, |s, v| s.max(v.abs()));
     for (j, (a, b)) in a.iter().zip(b).enumerate() {
-        let within = (a - b).abs() <= 1e-12 * b.abs().max(1.0);
+        let within = (a - b).abs() <= 1e-12 * scale;
         if !within {
-            return Err(format!("component {j}: lanes {a:e}, scalar {b:e} (difference {:e})", a - b));
+            return Err(format!(
+                "component {j}: lanes {a:e}, scalar {b:e} (difference {:e}, scale {scale:e})",
+                a - b
+            ));
         }
     }
     Ok(())
@@ -341,4 +349,34 @@ fn lanes_parity_models_stay_on_the_scalar_engine() {
     let mut want = x0;
     assert!(scalar(&parity, &mut want, &[0.1, 1.0], 0.01, 1, FixedStep::Rk4));
     assert_eq!(got, want);
+}
+
+/// The right-hand sides themselves agree within a few ulp of the largest slope, in every
+/// regime of `st` (derivatives, before any amplification by a step).
+#[test]
+fn lanes_st_derivatives_agree_within_ulps() {
+    let vehicle = bmw();
+    for low_speed in [LowSpeed::Physical, LowSpeed::CommonRoad] {
+        let opts = crate::models::ModelOptions { low_speed, ..Default::default() };
+        let m = SingleTrack::new(&vehicle).unwrap().with_options(&opts);
+        let p = StLanes::params([&m; W]);
+        for (k, v) in [-5.0, -0.7, 0.0, 0.05, 0.0928, 0.3, 0.75, 1.0, 7.0, 30.0].into_iter().enumerate() {
+            let x = [1.0, 2.0, 0.5 - 0.1 * k as f64, v, 0.3, 1.5 - 0.3 * k as f64, 0.08];
+            let u = [-0.3 + 0.07 * k as f64, 14.0 - 3.0 * k as f64];
+            let xv: [V; 7] = std::array::from_fn(|j| V::splat(x[j]));
+            let uv: [V; 2] = std::array::from_fn(|j| V::splat(u[j]));
+            let lanes = StLanes::derivative(&p, &xv, &uv);
+            let want = crate::models::VehicleModel::derivative(&m, &x, &u);
+            let scale = want.iter().fold(0.0_f64, |s, f| s.max(f.abs()));
+            for j in 0..7 {
+                let d = (lanes[j].0[0] - want[j]).abs();
+                assert!(
+                    d <= 8.0 * f64::EPSILON * scale,
+                    "{low_speed:?}, v {v}, f[{j}]: {} against {}",
+                    lanes[j].0[0],
+                    want[j]
+                );
+            }
+        }
+    }
 }
