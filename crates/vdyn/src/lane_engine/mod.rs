@@ -49,11 +49,22 @@
 //! build they stay calls (their many `[f64; W]` temporaries, all inlined into one frame at
 //! opt-level 0, would take megabytes of stack).
 //!
+//! # Build feature
+//!
+//! The engine is the vdyn crate's `lane-engine` feature, off by default: with every model, both
+//! integrators and three dispatch levels inlined into one loop each, an optimised build of the
+//! crate took over 13 minutes of CPU time on a 2-core machine (against about a minute without
+//! it), which every `cargo run --release` and every release wheel would pay. Without the feature
+//! the module's types are there but [`BUILT`] is false, no level is available, [`Engine::detect`]
+//! gives the scalar engine and `VDYN_SIMD` can only be `auto` or `off`. Build with
+//! `--features vdyn/lane-engine` (`vdyn-bench` and the Python package `vdyn-py` pass the feature
+//! on under the same name) to step on it.
+//!
 //! # Adding a model
 //!
 //! Implement [`LaneModel`] for a marker type (the parameters in lanes, the right-hand side over
 //! [`V`], the domain as a mask) and override [`crate::batch::StateDomain::step_lanes`] for the
-//! scalar model with a call of [`step_rows`]; `Batch` and the sweep then use it.
+//! scalar model with a call of [`step_rows`]; `Batch` then uses it.
 
 mod ks;
 mod st;
@@ -65,6 +76,10 @@ pub use vector::{Mask, V, select};
 
 use crate::batch::StateDomain;
 use crate::integrate::FixedStep;
+
+/// Whether this build has the lane engine (the crate's `lane-engine` feature): without it
+/// every batch steps on the scalar engine.
+pub const BUILT: bool = cfg!(feature = "lane-engine");
 
 /// Vehicles per group: eight `f64`, one AVX-512 register.
 pub const W: usize = crate::lanes::W;
@@ -118,6 +133,9 @@ impl Level {
 
     /// Whether this CPU can run the level (the features `multiversion` checks for it).
     pub fn available(self) -> bool {
+        if !BUILT {
+            return false;
+        }
         #[cfg(target_arch = "x86_64")]
         {
             use std::arch::is_x86_feature_detected as has;
@@ -189,11 +207,23 @@ pub enum EngineError {
         /// The best level the CPU has.
         best: Level,
     },
+    /// A level asked for of a build without the lane engine ([`BUILT`] is false).
+    #[error(
+        "VDYN_SIMD=`{level}`: this build of vdyn has no lane engine (it is the `lane-engine` \
+         feature of the vdyn crate); expected auto or off, which step on the scalar engine"
+    )]
+    NotBuilt {
+        /// The level asked for.
+        level: Level,
+    },
 }
 
 impl Engine {
     /// The lane engine at the best level of this CPU.
     pub fn detect() -> Engine {
+        if !BUILT {
+            return Engine::Scalar;
+        }
         Engine::Lanes(Level::detect())
     }
 
@@ -205,8 +235,10 @@ impl Engine {
     /// [`EngineError`] for another value or a level the CPU lacks.
     ///
     /// ```
-    /// use vdyn::lane_engine::{Engine, Level};
-    /// assert_eq!(Engine::parse("baseline"), Ok(Engine::Lanes(Level::Baseline)));
+    /// use vdyn::lane_engine::{BUILT, Engine, Level};
+    /// if BUILT {
+    ///     assert_eq!(Engine::parse("baseline"), Ok(Engine::Lanes(Level::Baseline)));
+    /// }
     /// assert_eq!(Engine::parse("off"), Ok(Engine::Scalar));
     /// assert!(Engine::parse("sse9").unwrap_err().to_string().contains("expected auto"));
     /// ```
@@ -219,7 +251,9 @@ impl Engine {
             "baseline" => Level::Baseline,
             other => return Err(EngineError::Unknown { value: other.to_string() }),
         };
-        if level.available() {
+        if !BUILT {
+            Err(EngineError::NotBuilt { level })
+        } else if level.available() {
             Ok(Engine::Lanes(level))
         } else {
             Err(EngineError::Unavailable { level, best: Level::detect() })
@@ -451,5 +485,20 @@ fn groups<L: LaneModel<NX, NU>, const NX: usize, const NU: usize>(job: Job<'_, L
     }
 }
 
-#[cfg(test)]
+#[cfg(all(test, feature = "lane-engine"))]
 mod tests;
+
+#[cfg(all(test, not(feature = "lane-engine")))]
+mod without_the_feature {
+    use super::{Engine, Level};
+
+    #[test]
+    fn a_build_without_the_lane_engine_steps_on_the_scalar_engine_and_refuses_a_level() {
+        assert_eq!(Engine::detect(), Engine::Scalar);
+        assert_eq!(Engine::parse("auto"), Ok(Engine::Scalar));
+        assert_eq!(Engine::parse("off"), Ok(Engine::Scalar));
+        assert!(Level::ALL.into_iter().all(|l| !l.available()));
+        let e = Engine::parse("avx2").unwrap_err().to_string();
+        assert!(e.contains("VDYN_SIMD=`avx2`") && e.contains("no lane engine"), "{e}");
+    }
+}
