@@ -653,30 +653,9 @@ pub(crate) fn overlap(a: &[f64; 4], b: &[f64; 4]) -> bool {
     a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3]
 }
 
-/// Whether the segment a–b crosses or lies in the box.
+/// Whether the segment a–b crosses or lies in the box (the charts' test, shared).
 fn segment_hits_box(a: P, b: P, bx: &[f64; 4]) -> bool {
-    let inside = |p: P| p[0] >= bx[0] && p[0] <= bx[2] && p[1] >= bx[1] && p[1] <= bx[3];
-    if inside(a) || inside(b) {
-        return true;
-    }
-    // Liang–Barsky clipping of the segment against the box.
-    let d = sub(b, a);
-    let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
-    for (p, q) in [(-d[0], a[0] - bx[0]), (d[0], bx[2] - a[0]), (-d[1], a[1] - bx[1]), (d[1], bx[3] - a[1])] {
-        if p == 0.0 {
-            if q < 0.0 {
-                return false;
-            }
-        } else {
-            let t = q / p;
-            if p < 0.0 {
-                t0 = t0.max(t);
-            } else {
-                t1 = t1.min(t);
-            }
-        }
-    }
-    t0 <= t1
+    crate::place::segment_hits_box(a, b, *bx)
 }
 
 fn esc(s: &str) -> String {
