@@ -22,9 +22,7 @@
 //!   ([`crate::lane_engine`]: eight vehicles at a time with the CPU's vector instructions,
 //!   within 10⁻¹² of the state's largest component of the scalar engine, the same bits at every
 //!   dispatch level, lane position and thread count); the other models, and the parity
-//!   arithmetic, by the scalar engine. [`Batch::set_engine`] or `VDYN_SIMD` chooses. The lane
-//!   engine is the crate's `lane-engine` feature, off by default (see [`crate::lane_engine`]);
-//!   without it every batch steps on the scalar engine.
+//!   arithmetic, by the scalar engine. [`Batch::set_engine`] or `VDYN_SIMD` chooses.
 //!
 //! ```
 //! use vdyn::batch::{Batch, Stepping};
@@ -149,24 +147,20 @@ pub trait StateDomain: VehicleModel {
 impl StateDomain for PointMass {}
 
 impl StateDomain for KinematicSingleTrack {
-    #[cfg(feature = "lane-engine")]
     fn step_lanes(rows: LaneRows<'_, Self>) -> bool {
         lane_engine::step_rows::<lane_engine::KsLanes, 5, 2>(rows)
     }
 
-    #[cfg(feature = "lane-engine")]
     fn lanes_supported(models: &[Self]) -> bool {
         lane_engine::supported::<lane_engine::KsLanes, 5, 2>(models)
     }
 }
 
 impl StateDomain for SingleTrack {
-    #[cfg(feature = "lane-engine")]
     fn step_lanes(rows: LaneRows<'_, Self>) -> bool {
         lane_engine::step_rows::<lane_engine::StLanes, 7, 2>(rows)
     }
 
-    #[cfg(feature = "lane-engine")]
     fn lanes_supported(models: &[Self]) -> bool {
         lane_engine::supported::<lane_engine::StLanes, 7, 2>(models)
     }
@@ -182,12 +176,10 @@ impl StateDomain for KinematicSingleTrackTrailer {
         x.iter().all(|v| v.is_finite()) && x[5].abs() < FRAC_PI_2
     }
 
-    #[cfg(feature = "lane-engine")]
     fn step_lanes(rows: LaneRows<'_, Self>) -> bool {
         lane_engine::step_rows::<lane_engine::KstLanes, 6, 2>(rows)
     }
 
-    #[cfg(feature = "lane-engine")]
     fn lanes_supported(models: &[Self]) -> bool {
         lane_engine::supported::<lane_engine::KstLanes, 6, 2>(models)
     }

@@ -86,13 +86,21 @@ pub fn sin_cos<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
     // for a finite argument beyond the reduction's range.
     let beyond = |x: f64| (x.abs() > SIN_COS_FAST_MAX) & x.is_finite();
     if x.iter().fold(false, |any, &x| any | beyond(x)) {
-        for ((s, c), &x) in sin.iter_mut().zip(cos.iter_mut()).zip(x.iter()) {
-            if beyond(x) {
-                (*s, *c) = x.sin_cos();
-            }
-        }
+        platform_sin_cos_beyond(&x, &mut sin, &mut cos);
     }
     (sin, cos)
+}
+
+/// The platform's sine and cosine of the lanes beyond the reduction's range: rare, so kept out
+/// of line (inlined into every caller it would multiply the vectorised code it sits in).
+#[cold]
+#[inline(never)]
+fn platform_sin_cos_beyond<const N: usize>(x: &[f64; N], sin: &mut [f64; N], cos: &mut [f64; N]) {
+    for ((s, c), &x) in sin.iter_mut().zip(cos.iter_mut()).zip(x.iter()) {
+        if (x.abs() > SIN_COS_FAST_MAX) & x.is_finite() {
+            (*s, *c) = x.sin_cos();
+        }
+    }
 }
 
 /// sin x lane by lane.

@@ -44,21 +44,24 @@
 //! `avx512`, `avx2`, `baseline`, `off` (the scalar engine) or `auto`. No fused multiply-add is
 //! used anywhere (Rust never contracts `a * b + c`), so every level gives the same bits.
 //!
-//! The model functions and the group loop are `#[inline(always)]` in optimised builds only, so
-//! that they are compiled with each level's instructions and vectorised together; in a debug
-//! build they stay calls (their many `[f64; W]` temporaries, all inlined into one frame at
-//! opt-level 0, would take megabytes of stack).
+//! # What is compiled how
 //!
-//! # Build feature
+//! Three choices keep the optimised build about as fast as the crate's without the engine (a
+//! minute on two cores; inlining everything had made it over 13 CPU minutes) and the vector code
+//! free of gathers:
 //!
-//! The engine is the vdyn crate's `lane-engine` feature, off by default: with every model, both
-//! integrators and three dispatch levels inlined into one loop each, an optimised build of the
-//! crate took over 13 minutes of CPU time on a 2-core machine (against about a minute without
-//! it), which every `cargo run --release` and every release wheel would pay. Without the feature
-//! the module's types are there but [`BUILT`] is false, no level is available, [`Engine::detect`]
-//! gives the scalar engine and `VDYN_SIMD` can only be `auto` or `off`. Build with
-//! `--features vdyn/lane-engine` (`vdyn-bench` and the Python package `vdyn-py` pass the feature
-//! on under the same name) to step on it.
+//! - Each level has one out-of-line copy of a model's right-hand side, compiled with that
+//!   level's instructions, which every stage of RK4 and Euler calls; the integrator arithmetic
+//!   and the model's own helpers inline into it or into the group loop.
+//! - The rare branches (`st`'s low-speed band and CommonRoad's kinematic switch, the platform's
+//!   sine beyond the reduction's range) are ordinary functions compiled once for the baseline:
+//!   a group reaches them only when one of its vehicles is there, and they give the same bits.
+//! - Loops over a group's state run lanes outer, components inner (`components`): with the
+//!   components outer, LLVM vectorised the seven-component loop itself at AVX-512, with a
+//!   gather and a scatter for every lane, and that clone ran slower than the SSE2 one.
+//!
+//! In a debug build the model functions stay calls (their many `[f64; W]` temporaries, all
+//! inlined into one frame at opt-level 0, would take megabytes of stack).
 //!
 //! # Adding a model
 //!
@@ -76,10 +79,6 @@ pub use vector::{Mask, V, select};
 
 use crate::batch::StateDomain;
 use crate::integrate::FixedStep;
-
-/// Whether this build has the lane engine (the crate's `lane-engine` feature): without it
-/// every batch steps on the scalar engine.
-pub const BUILT: bool = cfg!(feature = "lane-engine");
 
 /// Vehicles per group: eight `f64`, one AVX-512 register.
 pub const W: usize = crate::lanes::W;
@@ -133,9 +132,6 @@ impl Level {
 
     /// Whether this CPU can run the level (the features `multiversion` checks for it).
     pub fn available(self) -> bool {
-        if !BUILT {
-            return false;
-        }
         #[cfg(target_arch = "x86_64")]
         {
             use std::arch::is_x86_feature_detected as has;
@@ -207,23 +203,11 @@ pub enum EngineError {
         /// The best level the CPU has.
         best: Level,
     },
-    /// A level asked for of a build without the lane engine ([`BUILT`] is false).
-    #[error(
-        "VDYN_SIMD=`{level}`: this build of vdyn has no lane engine (it is the `lane-engine` \
-         feature of the vdyn crate); expected auto or off, which step on the scalar engine"
-    )]
-    NotBuilt {
-        /// The level asked for.
-        level: Level,
-    },
 }
 
 impl Engine {
     /// The lane engine at the best level of this CPU.
     pub fn detect() -> Engine {
-        if !BUILT {
-            return Engine::Scalar;
-        }
         Engine::Lanes(Level::detect())
     }
 
@@ -235,10 +219,8 @@ impl Engine {
     /// [`EngineError`] for another value or a level the CPU lacks.
     ///
     /// ```
-    /// use vdyn::lane_engine::{BUILT, Engine, Level};
-    /// if BUILT {
-    ///     assert_eq!(Engine::parse("baseline"), Ok(Engine::Lanes(Level::Baseline)));
-    /// }
+    /// use vdyn::lane_engine::{Engine, Level};
+    /// assert_eq!(Engine::parse("baseline"), Ok(Engine::Lanes(Level::Baseline)));
     /// assert_eq!(Engine::parse("off"), Ok(Engine::Scalar));
     /// assert!(Engine::parse("sse9").unwrap_err().to_string().contains("expected auto"));
     /// ```
@@ -251,9 +233,7 @@ impl Engine {
             "baseline" => Level::Baseline,
             other => return Err(EngineError::Unknown { value: other.to_string() }),
         };
-        if !BUILT {
-            Err(EngineError::NotBuilt { level })
-        } else if level.available() {
+        if level.available() {
             Ok(Engine::Lanes(level))
         } else {
             Err(EngineError::Unavailable { level, best: Level::detect() })
@@ -284,10 +264,22 @@ impl Engine {
 /// y + c k, lane by lane and component by component (the scalar integrator's `axpy`).
 #[inline(always)]
 fn add_scaled<const NX: usize>(y: &[V; NX], c: f64, k: &[V; NX]) -> [V; NX] {
-    let c = V::splat(c);
-    let mut out = *y;
-    for (o, k) in out.iter_mut().zip(k) {
-        *o = *o + c * *k;
+    components(|j, lane| y[j].0[lane] + c * k[j].0[lane])
+}
+
+/// The group state whose component j in lane `lane` is `f(j, lane)`.
+///
+/// The loop over the lanes is the outer one on purpose: the inner loop over the NX components
+/// is unrolled, and the lane loop vectorises over contiguous memory. With the components
+/// outer, LLVM vectorised the component loop itself at AVX-512 (seven of eight lanes masked),
+/// with a gather and a scatter for every lane, and the AVX-512 clone ran slower than SSE2.
+#[inline(always)]
+fn components<const NX: usize>(f: impl Fn(usize, usize) -> f64) -> [V; NX] {
+    let mut out = [V::splat(0.0); NX];
+    for lane in 0..W {
+        for (j, o) in out.iter_mut().enumerate() {
+            o.0[lane] = f(j, lane);
+        }
     }
     out
 }
@@ -296,39 +288,38 @@ fn add_scaled<const NX: usize>(y: &[V; NX], c: f64, k: &[V; NX]) -> [V; NX] {
 /// its order: k₁ = f(y), k₂ = f(y + (h/2) k₁), k₃ = f(y + (h/2) k₂), k₄ = f(y + h k₃),
 /// y₁ = y + (h/6)(k₁ + 2k₂ + 2k₃ + k₄).
 #[cfg_attr(not(debug_assertions), inline(always))]
-pub fn rk4_group<L: LaneModel<NX, NU>, const NX: usize, const NU: usize>(
-    p: &L::Params,
+pub fn rk4_group<P, const NX: usize, const NU: usize>(
+    f: impl Fn(&P, &[V; NX], &[V; NU]) -> [V; NX],
+    p: &P,
     y: &[V; NX],
     u: &[V; NU],
     h: f64,
 ) -> [V; NX] {
     let half = 0.5 * h;
-    let k1 = L::derivative(p, y, u);
-    let k2 = L::derivative(p, &add_scaled(y, half, &k1), u);
-    let k3 = L::derivative(p, &add_scaled(y, half, &k2), u);
-    let k4 = L::derivative(p, &add_scaled(y, h, &k3), u);
-    let (sixth, two) = (V::splat(h / 6.0), V::splat(2.0));
-    let mut out = *y;
-    for i in 0..NX {
-        out[i] = out[i] + sixth * (k1[i] + two * k2[i] + two * k3[i] + k4[i]);
-    }
-    out
+    let k1 = f(p, y, u);
+    let k2 = f(p, &add_scaled(y, half, &k1), u);
+    let k3 = f(p, &add_scaled(y, half, &k2), u);
+    let k4 = f(p, &add_scaled(y, h, &k3), u);
+    let sixth = h / 6.0;
+    components(|j, l| y[j].0[l] + sixth * (k1[j].0[l] + 2.0 * k2[j].0[l] + 2.0 * k3[j].0[l] + k4[j].0[l]))
 }
 
 /// One explicit Euler step of a group: y₁ = y + h f(y), as [`crate::integrate::euler_step`].
 #[cfg_attr(not(debug_assertions), inline(always))]
-pub fn euler_group<L: LaneModel<NX, NU>, const NX: usize, const NU: usize>(
-    p: &L::Params,
+pub fn euler_group<P, const NX: usize, const NU: usize>(
+    f: impl Fn(&P, &[V; NX], &[V; NU]) -> [V; NX],
+    p: &P,
     y: &[V; NX],
     u: &[V; NU],
     h: f64,
 ) -> [V; NX] {
-    add_scaled(y, h, &L::derivative(p, y, u))
+    add_scaled(y, h, &f(p, y, u))
 }
 
 /// `substeps` steps of `h` [s] of the lanes in `active`; a lane whose next state is outside the
 /// domain keeps its state and leaves `active` (as a done vehicle of a batch).
 #[cfg_attr(not(debug_assertions), inline(always))]
+#[allow(clippy::too_many_arguments, reason = "the batch's step settings, one argument each")]
 pub fn advance_group<L: LaneModel<NX, NU>, const NX: usize, const NU: usize>(
     p: &L::Params,
     x: &mut [V; NX],
@@ -337,19 +328,22 @@ pub fn advance_group<L: LaneModel<NX, NU>, const NX: usize, const NU: usize>(
     h: f64,
     substeps: usize,
     method: FixedStep,
+    f: impl Fn(&L::Params, &[V; NX], &[V; NU]) -> [V; NX] + Copy,
 ) {
     for _ in 0..substeps {
         if !active.any() {
             return;
         }
         let next = match method {
-            FixedStep::Rk4 => rk4_group::<L, NX, NU>(p, x, u, h),
-            FixedStep::Euler => euler_group::<L, NX, NU>(p, x, u, h),
+            FixedStep::Rk4 => rk4_group(f, p, x, u, h),
+            FixedStep::Euler => euler_group(f, p, x, u, h),
         };
         let ok = *active & L::in_domain(p, &next);
-        for (x, n) in x.iter_mut().zip(&next) {
-            *x = select(ok, *n, *x);
-        }
+        let kept = *x;
+        *x = components(|j, l| {
+            let m = ok.0[l];
+            f64::from_bits((next[j].0[l].to_bits() & m) | (kept[j].0[l].to_bits() & !m))
+        });
         *active = ok;
     }
 }
@@ -405,7 +399,7 @@ pub fn step_rows<L: LaneModel<NX, NU>, const NX: usize, const NU: usize>(
     match level {
         Level::Avx512 => groups_v4::<L, NX, NU>(job),
         Level::Avx2 => groups_v3::<L, NX, NU>(job),
-        Level::Baseline => groups::<L, NX, NU>(job),
+        Level::Baseline => groups_baseline::<L, NX, NU>(job),
     }
     true
 }
@@ -422,28 +416,80 @@ struct Job<'a, M: StateDomain> {
     method: FixedStep,
 }
 
-/// The group loop at the v4 level (AVX-512), or the baseline where the CPU lacks it.
+/// The group loop at the v4 level (AVX-512), or the baseline copy where the CPU lacks it.
+///
+/// The model's right-hand side is one out-of-line copy per level (`level_derivative!`: a nested
+/// function that inherits the clone's target features), called by every stage of either method;
+/// inlined into each of RK4's four stages and Euler's one, it multiplied the optimiser's work.
 #[multiversion::multiversion(
     targets("x86_64+avx+avx2+avx512bw+avx512cd+avx512dq+avx512f+avx512vl+bmi1+bmi2+fma+lzcnt+movbe+popcnt"),
     dispatcher = "direct"
 )]
 fn groups_v4<L: LaneModel<NX, NU>, const NX: usize, const NU: usize>(job: Job<'_, L::Scalar>) {
-    groups::<L, NX, NU>(job)
+    multiversion::target::match_target! {
+        "x86_64+avx512f" => {
+            level_derivative!(derivative);
+            groups::<L, NX, NU>(job, |p, x, u| derivative::<L, NX, NU>(p, x, u))
+        }
+        _ => groups_baseline::<L, NX, NU>(job),
+    }
 }
 
-/// The group loop at the v3 level (AVX2), or the baseline where the CPU lacks it.
+/// The group loop at the v3 level (AVX2), or the baseline copy where the CPU lacks it.
 #[multiversion::multiversion(
     targets("x86_64+avx+avx2+bmi1+bmi2+fma+lzcnt+movbe+popcnt"),
     dispatcher = "direct"
 )]
 fn groups_v3<L: LaneModel<NX, NU>, const NX: usize, const NU: usize>(job: Job<'_, L::Scalar>) {
-    groups::<L, NX, NU>(job)
+    multiversion::target::match_target! {
+        "x86_64+avx2" => {
+            level_derivative!(derivative);
+            groups::<L, NX, NU>(job, |p, x, u| derivative::<L, NX, NU>(p, x, u))
+        }
+        _ => groups_baseline::<L, NX, NU>(job),
+    }
+}
+
+/// Declares `$name`, the model's right-hand side as one function compiled with the target
+/// features of the multiversioned function it sits in, and kept out of line.
+macro_rules! level_derivative {
+    ($name:ident) => {
+        #[multiversion::inherit_target]
+        #[inline(never)]
+        fn $name<L: LaneModel<NX, NU>, const NX: usize, const NU: usize>(
+            p: &L::Params,
+            x: &[V; NX],
+            u: &[V; NU],
+        ) -> [V; NX] {
+            L::derivative(p, x, u)
+        }
+    };
+}
+use level_derivative;
+
+/// The group loop at the target's baseline: one copy, shared by both dispatchers' fallbacks and
+/// [`Level::Baseline`].
+#[inline(never)]
+fn groups_baseline<L: LaneModel<NX, NU>, const NX: usize, const NU: usize>(job: Job<'_, L::Scalar>) {
+    #[inline(never)]
+    fn derivative<L: LaneModel<NX, NU>, const NX: usize, const NU: usize>(
+        p: &L::Params,
+        x: &[V; NX],
+        u: &[V; NU],
+    ) -> [V; NX] {
+        L::derivative(p, x, u)
+    }
+    groups::<L, NX, NU>(job, derivative::<L, NX, NU>)
 }
 
 /// The group loop: gathers each group of [`W`] rows into lanes (padding a short last group with
-/// its first row), steps it, and writes back the rows that were stepped.
+/// its first row), steps it with the right-hand side `f`, and writes back the rows that were
+/// stepped.
 #[cfg_attr(not(debug_assertions), inline(always))]
-fn groups<L: LaneModel<NX, NU>, const NX: usize, const NU: usize>(job: Job<'_, L::Scalar>) {
+fn groups<L: LaneModel<NX, NU>, const NX: usize, const NU: usize>(
+    job: Job<'_, L::Scalar>,
+    f: impl Fn(&L::Params, &[V; NX], &[V; NU]) -> [V; NX] + Copy,
+) {
     let Job { models, first, states, done, u, h, substeps, method } = job;
     let shared = (models.len() == 1).then(|| models.first()).flatten();
     let shared_params = shared.map(|m| L::params([m; W]));
@@ -473,7 +519,7 @@ fn groups<L: LaneModel<NX, NU>, const NX: usize, const NU: usize>(job: Job<'_, L
             active.set(k, k < len && !done.get(r).copied().unwrap_or(true));
         }
         let was_active = active;
-        advance_group::<L, NX, NU>(&params, &mut x, &uu, &mut active, h, substeps, method);
+        advance_group::<L, NX, NU>(&params, &mut x, &uu, &mut active, h, substeps, method, f);
         for (k, (s, d)) in states.iter_mut().zip(done.iter_mut()).enumerate() {
             if was_active.lane(k) {
                 for j in 0..NX {
@@ -485,20 +531,5 @@ fn groups<L: LaneModel<NX, NU>, const NX: usize, const NU: usize>(job: Job<'_, L
     }
 }
 
-#[cfg(all(test, feature = "lane-engine"))]
+#[cfg(test)]
 mod tests;
-
-#[cfg(all(test, not(feature = "lane-engine")))]
-mod without_the_feature {
-    use super::{Engine, Level};
-
-    #[test]
-    fn a_build_without_the_lane_engine_steps_on_the_scalar_engine_and_refuses_a_level() {
-        assert_eq!(Engine::detect(), Engine::Scalar);
-        assert_eq!(Engine::parse("auto"), Ok(Engine::Scalar));
-        assert_eq!(Engine::parse("off"), Ok(Engine::Scalar));
-        assert!(Level::ALL.into_iter().all(|l| !l.available()));
-        let e = Engine::parse("avx2").unwrap_err().to_string();
-        assert!(e.contains("VDYN_SIMD=`avx2`") && e.contains("no lane engine"), "{e}");
-    }
-}

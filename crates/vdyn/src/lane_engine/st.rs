@@ -232,7 +232,7 @@ impl StParams {
     }
 
     /// [`LowSpeed::Physical`] below 1 m/s (`SingleTrack::physical`).
-    #[cfg_attr(not(debug_assertions), inline(always))]
+    #[inline(never)]
     fn physical(&self, x: &State, u: &[V; 2]) -> [V; 7] {
         let zero = V::splat(0.0);
         let one = V::splat(1.0);
@@ -274,7 +274,7 @@ impl StParams {
     }
 
     /// CommonRoad's kinematic model about the CG below 0.1 m/s (`SingleTrack::kinematic`).
-    #[cfg_attr(not(debug_assertions), inline(always))]
+    #[inline(never)]
     fn kinematic(&self, x: &State, u: &[V; 2]) -> [V; 7] {
         let one = V::splat(1.0);
         let rate = self.limits.steering_rate(x.steer, u[0]);
@@ -369,5 +369,11 @@ pub(super) fn lanes<T>(models: &[&T; W], f: impl Fn(&T) -> f64) -> V {
 /// The lanes whose every component is finite.
 #[inline(always)]
 pub(super) fn finite<const N: usize>(x: &[V; N]) -> Mask {
-    x.iter().fold(Mask::all(), |m, c| m & c.abs().lt(V::splat(f64::INFINITY)))
+    // Lanes outer, components inner, as in `components`, so that the lane loop vectorises.
+    let mut out = Mask::none();
+    for (lane, o) in out.0.iter_mut().enumerate() {
+        let all = x.iter().fold(true, |all, c| all & (c.0[lane].abs() < f64::INFINITY));
+        *o = 0u64.wrapping_sub(u64::from(all));
+    }
+    out
 }
