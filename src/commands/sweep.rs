@@ -306,6 +306,8 @@ pub fn run(a: &SweepArgs, edge: &Edge) -> Result<()> {
         std::fs::create_dir_all(dir)
             .with_context(|| format!("--keep-runs: cannot create `{}`", dir.display()))?;
     }
+    // `VDYN_SIMD` picks the lane engine's level (or `off`), as for batches; a bad value fails now.
+    let engine = vdyn::lane_engine::Engine::from_env()?;
     let threads = match a.threads {
         Some(0) => bail!("--threads: 0 must be at least 1"),
         Some(n) => n,
@@ -332,7 +334,7 @@ pub fn run(a: &SweepArgs, edge: &Edge) -> Result<()> {
         started: Instant::now(),
         throttle: Throttle::new(Throttle::PROGRESS),
     };
-    let result = pool.install(|| vdyn::sweep::run(&sweep, &SweepOptions { shard }, &observer));
+    let result = pool.install(|| vdyn::sweep::run(&sweep, &SweepOptions { shard, engine }, &observer));
     progress.finish_and_clear();
 
     let to_stdout = output.as_os_str() == "-";

@@ -257,14 +257,17 @@ pub fn sweep<'py>(
         .num_threads(threads)
         .build()
         .map_err(|e| errors::input_error(format!("threads = {threads}: {e}")))?;
+    // `VDYN_SIMD` picks the lane engine's level (or `off`), as for `Batch`.
+    let engine = vdyn::lane_engine::Engine::from_env().map_err(|e| errors::input_error(e.to_string()))?;
+    let options = SweepOptions { engine, ..SweepOptions::default() };
     let observer = Observer { stop: AtomicBool::new(false) };
     let mut interrupt: Option<PyErr> = None;
     let result = py.detach(|| {
         std::thread::scope(|scope| {
             let (tx, rx) = std::sync::mpsc::channel();
-            let (sweep, observer, pool) = (&sweep, &observer, &pool);
+            let (sweep, observer, pool, options) = (&sweep, &observer, &pool, &options);
             scope.spawn(move || {
-                let result = pool.install(|| vdyn::sweep::run(sweep, &SweepOptions::default(), observer));
+                let result = pool.install(|| vdyn::sweep::run(sweep, options, observer));
                 let _ = tx.send(result);
             });
             // Signal handlers run only in Python's main thread: this (calling) thread waits and

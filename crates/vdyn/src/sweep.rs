@@ -18,9 +18,10 @@
 //! the runs whose index i satisfies i mod N = K − 1, which balances slow and fast corners of a grid.
 
 use crate::Vehicle;
+use crate::lane_engine::Engine;
 use crate::models::ModelInfo;
-use crate::sim::job::{JobError, Prepared, initial_state, run_kind_keeping};
-use crate::sim::{CORE_DIMENSIONS, CORE_NAMES, Control, Initial, Recorded, Rows, Summary};
+use crate::sim::job::{JobError, Prepared, initial_state, run_kind_keeping, run_kind_lanes};
+use crate::sim::{CORE_DIMENSIONS, CORE_NAMES, Control, Initial, Recorded, Rows, RunSpec, Summary};
 use crate::units::{Dimension, UnitContext, parse_any, parse_quantity};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -711,6 +712,12 @@ impl Sweep {
     }
 
     fn run_values(&self, values: &[f64], keep: Rows) -> Result<Recorded, JobError> {
+        let (vehicle, initial, spec) = self.member(values)?;
+        run_kind_keeping(self.prepared.kind, &vehicle, &initial, &spec, self.gravity, keep)
+    }
+
+    /// The vehicle, initial state and run of the member with `values`.
+    fn member(&self, values: &[f64]) -> Result<(std::borrow::Cow<'_, Vehicle>, Initial, RunSpec), JobError> {
         let mut vehicle = std::borrow::Cow::Borrowed(&self.vehicle);
         let mut spec = self.prepared.spec.clone();
         let mut core = self.core;
@@ -750,7 +757,7 @@ impl Sweep {
         for (j, value) in state_overrides {
             state[j] = value;
         }
-        run_kind_keeping(self.prepared.kind, &vehicle, &Initial::State(state), &spec, self.gravity, keep)
+        Ok((vehicle, Initial::State(state), spec))
     }
 }
 
@@ -772,10 +779,21 @@ pub const METRICS: [&str; 10] = [
 pub const METRIC_UNITS: [&str; 10] = ["s", "", "m/s^2", "rad/s", "m/s", "m", "", "m", "m", ""];
 
 /// Settings of [`run`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct SweepOptions {
     /// The slice of the sweep to run ([`Shard::ALL`] by default).
     pub shard: Shard,
+    /// The engine of the members the lane engine can run ([`crate::sim::simulate_lanes`]): by
+    /// default the best level of this CPU ([`Engine::detect`]); [`Engine::Scalar`] runs every
+    /// member on the scalar engine, the reference. The front ends take it from `VDYN_SIMD`
+    /// ([`Engine::from_env`]).
+    pub engine: Engine,
+}
+
+impl Default for SweepOptions {
+    fn default() -> Self {
+        SweepOptions { shard: Shard::ALL, engine: Engine::detect() }
+    }
 }
 
 impl Default for Shard {
@@ -944,26 +962,46 @@ pub fn run<O: SweepObserver + ?Sized>(sweep: &Sweep, options: &SweepOptions, obs
     use rayon::prelude::*;
     let indices: Vec<usize> = sweep.plan.shard_indices(options.shard).collect();
     let keep = if observer.needs_rows() { Rows::All } else { Rows::Last };
-    let members: Vec<Option<MemberResult>> = indices
-        .par_iter()
-        .map(|&index| {
-            if observer.stop_requested() {
-                return None;
+    let finish = |index: usize, values: Vec<f64>, outcome: Result<Recorded, JobError>| {
+        let outcome = match outcome {
+            Ok(rec) => {
+                let note = observer.finished(index, &rec).err();
+                let n = sweep.info.states.len();
+                let final_state = rec.rows.last().and_then(|r| r.get(1..=n)).map(<[f64]>::to_vec);
+                Ok(MemberRun { final_state, summary: rec.summary, note })
             }
-            let values = sweep.plan.values(index);
-            let outcome = match sweep.run_values(&values, keep) {
-                Ok(rec) => {
-                    let note = observer.finished(index, &rec).err();
-                    let n = sweep.info.states.len();
-                    let final_state = rec.rows.last().and_then(|r| r.get(1..=n)).map(<[f64]>::to_vec);
-                    Ok(MemberRun { final_state, summary: rec.summary, note })
+            Err(e) => Err(e.to_string()),
+        };
+        observer.done(index);
+        MemberResult { index, values, outcome }
+    };
+    let members: Vec<Option<MemberResult>> = match (options.engine, keep) {
+        // Members in groups of the lane width, each group on the lane engine where its members
+        // qualify (`sim::simulate_lanes`); a member's numbers do not depend on its group.
+        (Engine::Lanes(level), Rows::Last) => indices
+            .par_chunks(crate::lane_engine::W)
+            .flat_map_iter(|chunk| {
+                if observer.stop_requested() {
+                    return chunk.iter().map(|_| None).collect::<Vec<_>>();
                 }
-                Err(e) => Err(e.to_string()),
-            };
-            observer.done(index);
-            Some(MemberResult { index, values, outcome })
-        })
-        .collect();
+                let values: Vec<Vec<f64>> = chunk.iter().map(|&i| sweep.plan.values(i)).collect();
+                let members: Vec<_> = values.iter().map(|v| sweep.member(v)).collect();
+                let outcomes = run_kind_lanes(sweep.prepared.kind, members, sweep.gravity, level);
+                chunk.iter().zip(values).zip(outcomes).map(|((&i, v), o)| Some(finish(i, v, o))).collect()
+            })
+            .collect(),
+        _ => indices
+            .par_iter()
+            .map(|&index| {
+                if observer.stop_requested() {
+                    return None;
+                }
+                let values = sweep.plan.values(index);
+                let outcome = sweep.run_values(&values, keep);
+                Some(finish(index, values, outcome))
+            })
+            .collect(),
+    };
     SweepResult {
         columns: sweep.columns(),
         members: members.into_iter().flatten().collect(),

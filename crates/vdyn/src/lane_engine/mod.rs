@@ -70,10 +70,12 @@
 //! scalar model with a call of [`step_rows`]; `Batch` then uses it.
 
 mod ks;
+mod record;
 mod st;
 mod vector;
 
 pub use ks::{KsLanes, KstLanes};
+pub use record::{Channels, GroupJob, GroupRun, GroupTally, LaneRecord};
 pub use st::StLanes;
 pub use vector::{Mask, V, select};
 
@@ -404,6 +406,71 @@ pub fn step_rows<L: LaneModel<NX, NU>, const NX: usize, const NU: usize>(
     true
 }
 
+/// Runs a group of [`W`] vehicles under constant inputs at `level`, recording the summary's
+/// channels lane by lane (see [`LaneRecord`] and the `record` module's docs).
+pub fn run_group<L: LaneRecord<NX, NU>, const NX: usize, const NU: usize>(
+    job: GroupJob<'_, L::Params, NX, NU>,
+    level: Level,
+) -> GroupRun<NX> {
+    match level {
+        Level::Avx512 => runs_v4::<L, NX, NU>(job),
+        Level::Avx2 => runs_v3::<L, NX, NU>(job),
+        Level::Baseline => runs_baseline::<L, NX, NU>(job),
+    }
+}
+
+/// [`run_group`] at the v4 level (AVX-512), or the baseline copy where the CPU lacks it.
+#[multiversion::multiversion(
+    targets("x86_64+avx+avx2+avx512bw+avx512cd+avx512dq+avx512f+avx512vl+bmi1+bmi2+fma+lzcnt+movbe+popcnt"),
+    dispatcher = "direct"
+)]
+fn runs_v4<L: LaneRecord<NX, NU>, const NX: usize, const NU: usize>(
+    job: GroupJob<'_, L::Params, NX, NU>,
+) -> GroupRun<NX> {
+    multiversion::target::match_target! {
+        "x86_64+avx512f" => {
+            level_derivative!(derivative);
+            record::run::<L, NX, NU>(job, |p, x, u| derivative::<L, NX, NU>(p, x, u))
+        }
+        _ => runs_baseline::<L, NX, NU>(job),
+    }
+}
+
+/// [`run_group`] at the v3 level (AVX2), or the baseline copy where the CPU lacks it.
+#[multiversion::multiversion(
+    targets("x86_64+avx+avx2+bmi1+bmi2+fma+lzcnt+movbe+popcnt"),
+    dispatcher = "direct"
+)]
+fn runs_v3<L: LaneRecord<NX, NU>, const NX: usize, const NU: usize>(
+    job: GroupJob<'_, L::Params, NX, NU>,
+) -> GroupRun<NX> {
+    multiversion::target::match_target! {
+        "x86_64+avx2" => {
+            level_derivative!(derivative);
+            record::run::<L, NX, NU>(job, |p, x, u| derivative::<L, NX, NU>(p, x, u))
+        }
+        _ => runs_baseline::<L, NX, NU>(job),
+    }
+}
+
+/// [`run_group`] at the target's baseline.
+#[inline(never)]
+fn runs_baseline<L: LaneRecord<NX, NU>, const NX: usize, const NU: usize>(
+    job: GroupJob<'_, L::Params, NX, NU>,
+) -> GroupRun<NX> {
+    record::run::<L, NX, NU>(job, baseline_derivative::<L, NX, NU>)
+}
+
+/// The model's right-hand side at the baseline, out of line.
+#[inline(never)]
+fn baseline_derivative<L: LaneModel<NX, NU>, const NX: usize, const NU: usize>(
+    p: &L::Params,
+    x: &[V; NX],
+    u: &[V; NU],
+) -> [V; NX] {
+    L::derivative(p, x, u)
+}
+
 /// The arguments of the group loop, checked by [`step_rows`].
 struct Job<'a, M: StateDomain> {
     models: &'a [M],
@@ -471,15 +538,7 @@ use level_derivative;
 /// [`Level::Baseline`].
 #[inline(never)]
 fn groups_baseline<L: LaneModel<NX, NU>, const NX: usize, const NU: usize>(job: Job<'_, L::Scalar>) {
-    #[inline(never)]
-    fn derivative<L: LaneModel<NX, NU>, const NX: usize, const NU: usize>(
-        p: &L::Params,
-        x: &[V; NX],
-        u: &[V; NU],
-    ) -> [V; NX] {
-        L::derivative(p, x, u)
-    }
-    groups::<L, NX, NU>(job, derivative::<L, NX, NU>)
+    groups::<L, NX, NU>(job, baseline_derivative::<L, NX, NU>)
 }
 
 /// The group loop: gathers each group of [`W`] rows into lanes (padding a short last group with

@@ -360,6 +360,24 @@ impl LaneModel<7, 2> for StLanes {
     }
 }
 
+impl super::LaneRecord<7, 2> for StLanes {
+    /// `st`'s outputs (`cg_outputs`): a_y = v̇ sin β + v (ψ̇ + β̇) cos β.
+    #[inline(always)]
+    fn channels(x: &[V; 7], f: &[V; 7]) -> super::Channels {
+        let (v, beta) = (x[3], x[6]);
+        let course_rate = x[5] + f[6];
+        let (sin, cos) = beta.sin_cos();
+        super::Channels {
+            cg_x: x[0],
+            cg_y: x[1],
+            yaw_rate: x[5],
+            lat_accel: f[3] * sin + v * course_rate * cos,
+            speed: v,
+            steer: x[2],
+        }
+    }
+}
+
 /// One parameter of each of `W` models, in lanes.
 #[inline(always)]
 pub(super) fn lanes<T>(models: &[&T; W], f: impl Fn(&T) -> f64) -> V {

@@ -80,6 +80,12 @@ impl V {
         self.map(f64::abs)
     }
 
+    /// √x of every lane (correctly rounded, as [`f64::sqrt`]).
+    #[inline(always)]
+    pub fn sqrt(self) -> V {
+        self.map(f64::sqrt)
+    }
+
     /// The lane-wise [`f64::min`] (a NaN operand gives the other).
     #[inline(always)]
     pub fn min(self, rhs: V) -> V {

@@ -100,6 +100,69 @@ pub fn run_kind_keeping(
     })?
 }
 
+/// [`run_kind_keeping`] with [`Rows::Last`] of each of `members` (a vehicle, initial state and
+/// run each, or the error of making them), in order, on the lane engine at `level` where the
+/// model has a lane form and the run qualifies ([`crate::sim::simulate_lanes`]), else on the
+/// scalar engine. The members of a call should share a model kind's code paths (a sweep's do);
+/// each member's result is the same whatever the others are.
+///
+/// # Errors
+///
+/// Each member's own, as [`run_kind_keeping`] gives it.
+pub fn run_kind_lanes<V: std::borrow::Borrow<Vehicle>>(
+    kind: ModelKind,
+    members: Vec<Result<(V, Initial, RunSpec), JobError>>,
+    gravity: f64,
+    level: crate::lane_engine::Level,
+) -> Vec<Result<Recorded, JobError>> {
+    use crate::lane_engine::StLanes;
+    use crate::models::st::SingleTrack;
+    use crate::sim::run::{LaneRun, simulate_lanes};
+    if kind != ModelKind::St {
+        return members
+            .into_iter()
+            .map(|m| {
+                let (vehicle, initial, spec) = m?;
+                run_kind_keeping(kind, vehicle.borrow(), &initial, &spec, gravity, Rows::Last)
+            })
+            .collect();
+    }
+    // The members that have a model and an initial state, as runs; the others keep their error.
+    let mut out: Vec<Option<Result<Recorded, JobError>>> = Vec::with_capacity(members.len());
+    let mut runs = Vec::with_capacity(members.len());
+    for m in members {
+        let run = m.and_then(|(vehicle, initial, spec)| {
+            let mut model = SingleTrack::new(vehicle.borrow())?;
+            model.configure(&spec.solver.model_options());
+            let x0 = initial_state(&model, &initial)?;
+            Ok(LaneRun { model, x0, spec })
+        });
+        match run {
+            Ok(run) => {
+                runs.push(run);
+                out.push(None);
+            }
+            Err(e) => out.push(Some(Err(e))),
+        }
+    }
+    let mut done = simulate_lanes::<StLanes, 7, 2>(&runs, level, gravity).into_iter();
+    out.into_iter()
+        .map(|o| match o {
+            Some(err) => err,
+            None => done.next().map_or_else(
+                || {
+                    Err(JobError::Sim(SimError::Invalid {
+                        name: "runs",
+                        value: 0.0,
+                        expected: "one result per run",
+                    }))
+                },
+                |r| r.map_err(JobError::from),
+            ),
+        })
+        .collect()
+}
+
 /// The warnings about a run that depend on the vehicle and the model kind, in this order:
 /// constant inputs outside the vehicle's limits, which the CommonRoad models (`ks`, `kst`, `st`,
 /// `std`, `mb`) clip inside their right-hand side ([`Warning::SteerRateClipped`],

@@ -54,8 +54,8 @@ pub use driver::PurePursuit;
 pub use loads::WheelLoads;
 pub use maneuver::Signal;
 pub use run::{
-    Control, Method, Recorded, Rows, RunSpec, SimError, SolverSettings, StopEvents, StopReason, Summary,
-    Warning, simulate, simulate_keeping,
+    Control, LaneRun, Method, Recorded, Rows, RunSpec, SimError, SolverSettings, StopEvents, StopReason,
+    Summary, Warning, simulate, simulate_keeping, simulate_lanes,
 };
 pub use run_file::{RunFile, RunFileError, RunMetadata};
 pub use scenario::{CORE_DIMENSIONS, CORE_NAMES, Initial, Scenario, ScenarioError};

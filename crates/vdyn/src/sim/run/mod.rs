@@ -57,6 +57,7 @@
 
 mod control;
 mod errors;
+mod lanes;
 mod recording;
 mod settings;
 mod stepping;
@@ -64,6 +65,7 @@ mod summary;
 
 pub use control::STEER_TRACKING_GAIN;
 pub use errors::{Diverged, SimError};
+pub use lanes::{LaneRun, simulate_lanes};
 pub use recording::{Recorded, Rows, columns};
 pub use settings::{Control, MAX_FIXED_STEPS, MAX_ROWS, Method, RunSpec, SolverSettings, StopEvents};
 pub use summary::{StopReason, Summary, UnknownStopReason, Warning};
@@ -163,92 +165,8 @@ pub fn simulate_keeping<M: WheelLoads>(
     keep: Rows,
 ) -> Result<Recorded, SimError> {
     let s = spec.solver;
-    if !(spec.duration > 0.0 && spec.duration.is_finite()) {
-        return Err(SimError::Invalid {
-            name: "duration",
-            value: spec.duration,
-            expected: "a positive time",
-        });
-    }
-    if !(s.step > 0.0 && s.step.is_finite()) {
-        return Err(SimError::Invalid { name: "step", value: s.step, expected: "a positive time" });
-    }
-    if s.record_every == 0 {
-        return Err(SimError::Invalid { name: "record_every", value: 0.0, expected: "a whole number ≥ 1" });
-    }
-    if s.method.fixed().is_some() && s.step > spec.duration {
-        return Err(SimError::Invalid {
-            name: "step",
-            value: s.step,
-            expected: "a step no longer than the run's duration",
-        });
-    }
-    // Bounds that keep a mistyped step or duration from running for hours or filling memory.
-    if s.method.fixed().is_some() && spec.duration / s.step > MAX_FIXED_STEPS {
-        return Err(SimError::Invalid {
-            name: "step",
-            value: s.step,
-            expected: "a step of at least duration / 10 000 000 (a fixed-step run is limited to 10 million steps)",
-        });
-    }
-    if spec.duration / (s.step * s.record_every as f64) > MAX_ROWS {
-        return Err(SimError::Invalid {
-            name: "record_every",
-            value: s.record_every as f64,
-            expected: "enough to record at most 2 000 000 rows (duration / (step × record_every))",
-        });
-    }
     let info = model.info();
-    let roles = match &spec.control {
-        Control::Raw(v) => {
-            if v.len() != M::Input::LEN {
-                return Err(SimError::Control {
-                    model: info.name,
-                    message: format!(
-                        "expects {} inputs ({}), got {}",
-                        M::Input::LEN,
-                        info.inputs.iter().map(|s| s.name).collect::<Vec<_>>().join(", "),
-                        v.len()
-                    ),
-                });
-            }
-            Vec::new()
-        }
-        Control::Held(rows) => {
-            let hold = |message: String| SimError::Control { model: info.name, message };
-            let Some(_) = s.method.fixed() else {
-                return Err(hold(
-                    "held inputs (one row per step) need a fixed-step method (euler or rk4)".into(),
-                ));
-            };
-            if spec.stop.speed_zero || spec.stop.wheel_lift || spec.stop.cone_hit {
-                return Err(hold(
-                    "held inputs (one row per step) cannot be combined with stop events".into(),
-                ));
-            }
-            let n = FixedGrid::new(0.0, spec.duration, s.step).n;
-            if rows.len() < n {
-                return Err(hold(format!(
-                    "held inputs: {} rows for a run of {n} steps of {} s (one row per step is needed)",
-                    rows.len(),
-                    s.step
-                )));
-            }
-            if let Some((k, row)) = rows.iter().enumerate().find(|(_, r)| r.len() != M::Input::LEN) {
-                return Err(hold(format!(
-                    "held inputs: row {k} has {} values, expected {} ({})",
-                    row.len(),
-                    M::Input::LEN,
-                    info.inputs.iter().map(|s| s.name).collect::<Vec<_>>().join(", ")
-                )));
-            }
-            if let Some(k) = rows.iter().position(|r| r.iter().any(|v| !v.is_finite())) {
-                return Err(hold(format!("held inputs: row {k} has a value that is not finite")));
-            }
-            Vec::new()
-        }
-        _ => roles(model)?,
-    };
+    let roles = checked_roles(model, spec)?;
     let mut course = match &spec.control {
         Control::Driver { course, .. } => Some((**course).clone()),
         _ => None,
@@ -417,6 +335,100 @@ pub fn simulate_keeping<M: WheelLoads>(
     }
     rows.extend(last.map(|(t, x, u)| row_at(model, t, &x, &u, layout)));
     Ok(Recorded { columns, units, rows, summary, course })
+}
+
+/// The checks of [`simulate_keeping`] before anything runs: the duration, step and
+/// `record_every`, the size bounds, the inputs; the roles of the model's inputs for signals and
+/// the driver (none for raw and held inputs).
+fn checked_roles<M: WheelLoads>(model: &M, spec: &RunSpec) -> Result<Vec<control::Role>, SimError> {
+    let s = spec.solver;
+    if !(spec.duration > 0.0 && spec.duration.is_finite()) {
+        return Err(SimError::Invalid {
+            name: "duration",
+            value: spec.duration,
+            expected: "a positive time",
+        });
+    }
+    if !(s.step > 0.0 && s.step.is_finite()) {
+        return Err(SimError::Invalid { name: "step", value: s.step, expected: "a positive time" });
+    }
+    if s.record_every == 0 {
+        return Err(SimError::Invalid { name: "record_every", value: 0.0, expected: "a whole number ≥ 1" });
+    }
+    if s.method.fixed().is_some() && s.step > spec.duration {
+        return Err(SimError::Invalid {
+            name: "step",
+            value: s.step,
+            expected: "a step no longer than the run's duration",
+        });
+    }
+    // Bounds that keep a mistyped step or duration from running for hours or filling memory.
+    if s.method.fixed().is_some() && spec.duration / s.step > MAX_FIXED_STEPS {
+        return Err(SimError::Invalid {
+            name: "step",
+            value: s.step,
+            expected: "a step of at least duration / 10 000 000 (a fixed-step run is limited to 10 million steps)",
+        });
+    }
+    if spec.duration / (s.step * s.record_every as f64) > MAX_ROWS {
+        return Err(SimError::Invalid {
+            name: "record_every",
+            value: s.record_every as f64,
+            expected: "enough to record at most 2 000 000 rows (duration / (step × record_every))",
+        });
+    }
+    let info = model.info();
+    let roles = match &spec.control {
+        Control::Raw(v) => {
+            if v.len() != M::Input::LEN {
+                return Err(SimError::Control {
+                    model: info.name,
+                    message: format!(
+                        "expects {} inputs ({}), got {}",
+                        M::Input::LEN,
+                        info.inputs.iter().map(|s| s.name).collect::<Vec<_>>().join(", "),
+                        v.len()
+                    ),
+                });
+            }
+            Vec::new()
+        }
+        Control::Held(rows) => {
+            let hold = |message: String| SimError::Control { model: info.name, message };
+            let Some(_) = s.method.fixed() else {
+                return Err(hold(
+                    "held inputs (one row per step) need a fixed-step method (euler or rk4)".into(),
+                ));
+            };
+            if spec.stop.speed_zero || spec.stop.wheel_lift || spec.stop.cone_hit {
+                return Err(hold(
+                    "held inputs (one row per step) cannot be combined with stop events".into(),
+                ));
+            }
+            let n = FixedGrid::new(0.0, spec.duration, s.step).n;
+            if rows.len() < n {
+                return Err(hold(format!(
+                    "held inputs: {} rows for a run of {n} steps of {} s (one row per step is needed)",
+                    rows.len(),
+                    s.step
+                )));
+            }
+            if let Some((k, row)) = rows.iter().enumerate().find(|(_, r)| r.len() != M::Input::LEN) {
+                return Err(hold(format!(
+                    "held inputs: row {k} has {} values, expected {} ({})",
+                    row.len(),
+                    M::Input::LEN,
+                    info.inputs.iter().map(|s| s.name).collect::<Vec<_>>().join(", ")
+                )));
+            }
+            if let Some(k) = rows.iter().position(|r| r.iter().any(|v| !v.is_finite())) {
+                return Err(hold(format!("held inputs: row {k} has a value that is not finite")));
+            }
+            Vec::new()
+        }
+        _ => roles(model)?,
+    };
+    Ok(roles)
 }
 
 /// An output time [s] with its state and input, if there was one.

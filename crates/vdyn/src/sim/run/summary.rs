@@ -292,6 +292,32 @@ impl Tally {
         Tally { path: reference.map(|_| PathErrors::default()), ..Tally::default() }
     }
 
+    /// The tally of a run without a reference path, wheel loads or hitch whose rows were
+    /// tallied elsewhere (the lane engine, [`crate::lane_engine::GroupTally`]): the peaks [m/s²,
+    /// rad/s], the distance [m], and the last row's time [s], CG [m], yaw rate [rad/s], lateral
+    /// acceleration [m/s²], speed [m/s] and road-wheel angle [rad].
+    #[allow(clippy::too_many_arguments, reason = "the tally's channels, one argument each")]
+    pub(super) fn of_channels(
+        peak_lat_accel: f64,
+        peak_yaw_rate: f64,
+        distance: f64,
+        time: f64,
+        cg: [f64; 2],
+        yaw_rate: f64,
+        lat_accel: f64,
+        speed: f64,
+        steer: f64,
+    ) -> Tally {
+        Tally {
+            peak_lat_accel,
+            peak_yaw_rate,
+            distance,
+            last_cg: Some(cg),
+            last: Some(Finals { time, yaw_rate, lat_accel, speed, steer }),
+            ..Tally::default()
+        }
+    }
+
     /// Adds the row recorded at `t` with the outputs `o` and the normal loads `loads`; `finite`
     /// says whether every value of the whole recorded row is finite.
     pub(super) fn add(

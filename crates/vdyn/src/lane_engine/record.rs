@@ -1,0 +1,217 @@
+//! Whole runs of a group under constant inputs, with the run summary's channels tallied lane by
+//! lane: what a sweep member on the lane engine needs from the integration.
+//!
+//! A run here is the plain fixed-step loop of [`crate::sim::simulate`] (no stop events, no
+//! course): the grid's steps of h, the last shortened to land on the end time, a state recorded
+//! after every `record_every`-th step and after the last, plus the initial state. At each
+//! recorded state the model's outputs are evaluated from the state and its derivative, as the
+//! scalar models' `outputs` do, and tallied as [`crate::sim`]'s summary tallies them: the largest
+//! |lateral acceleration| and |yaw rate|, the distance as the sum of the straight segments
+//! between recorded CG positions, and the last row's values.
+//!
+//! Under constant inputs the derivative at a recorded state is also the first RK4 stage (or the
+//! Euler slope) of the next step, so it is evaluated once for both: recording every step costs
+//! the outputs' arithmetic alone.
+//!
+//! A lane whose state, or one of whose recorded channels, becomes non-finite is *faulted*: its
+//! numbers are not used, and the caller runs that vehicle again on the scalar engine, whose
+//! fault handling (the partial rows, the error naming the state) is the reference.
+
+use super::{LaneModel, Mask, V, add_scaled, components, select};
+use crate::integrate::{FixedGrid, FixedStep};
+
+/// A model whose runs can be recorded lane-wise: the summary's channels from a group's state
+/// and derivative.
+pub trait LaneRecord<const NX: usize, const NU: usize>: LaneModel<NX, NU> {
+    /// The channels the summary tallies at a recorded state `x` with derivative `f` (the scalar
+    /// model's `outputs`, restricted to them).
+    fn channels(x: &[V; NX], f: &[V; NX]) -> Channels;
+}
+
+/// The outputs a run summary tallies, one lane per vehicle.
+#[derive(Debug, Clone, Copy)]
+pub struct Channels {
+    /// CG position east [m].
+    pub cg_x: V,
+    /// CG position north [m].
+    pub cg_y: V,
+    /// Yaw rate, counter-clockwise [rad/s].
+    pub yaw_rate: V,
+    /// Lateral acceleration of the CG along body y [m/s²].
+    pub lat_accel: V,
+    /// CG speed [m/s].
+    pub speed: V,
+    /// Front road-wheel angle [rad].
+    pub steer: V,
+}
+
+impl Channels {
+    /// The lanes whose every channel is finite.
+    #[inline(always)]
+    fn finite(&self) -> Mask {
+        super::st::finite(&[self.cg_x, self.cg_y, self.yaw_rate, self.lat_accel, self.speed, self.steer])
+    }
+}
+
+/// The tally of a group's recorded rows, lane by lane.
+#[derive(Debug, Clone, Copy)]
+pub struct GroupTally {
+    /// Largest |lateral acceleration| [m/s²].
+    pub peak_lat_accel: V,
+    /// Largest |yaw rate| [rad/s].
+    pub peak_yaw_rate: V,
+    /// Σ of the CG's straight segments between consecutive recorded rows [m].
+    pub distance: V,
+    /// The last recorded row's channels.
+    pub last: Channels,
+    /// The last recorded time [s].
+    pub last_time: f64,
+}
+
+impl GroupTally {
+    /// The tally of the first row, at `t`.
+    #[inline(always)]
+    fn first(t: f64, c: Channels) -> GroupTally {
+        GroupTally {
+            peak_lat_accel: c.lat_accel.abs(),
+            peak_yaw_rate: c.yaw_rate.abs(),
+            distance: V::splat(0.0),
+            last: c,
+            last_time: t,
+        }
+    }
+
+    /// Adds the row recorded at `t` (the operations of the scalar tally, lane by lane).
+    #[inline(always)]
+    fn add(&mut self, t: f64, c: Channels) {
+        self.peak_lat_accel = max(self.peak_lat_accel, c.lat_accel.abs());
+        self.peak_yaw_rate = max(self.peak_yaw_rate, c.yaw_rate.abs());
+        let (dx, dy) = (c.cg_x - self.last.cg_x, c.cg_y - self.last.cg_y);
+        self.distance = self.distance + (dx * dx + dy * dy).sqrt();
+        self.last = c;
+        self.last_time = t;
+    }
+}
+
+/// `f64::max` of finite lanes (a faulted lane's value is not used).
+#[inline(always)]
+fn max(a: V, b: V) -> V {
+    select(b.gt(a), b, a)
+}
+
+/// A recorded run of a group: the state at the end, the tally, the steps taken, the faulted
+/// lanes.
+#[derive(Debug, Clone, Copy)]
+pub struct GroupRun<const NX: usize> {
+    /// The state after the last step.
+    pub x: [V; NX],
+    /// The recorded rows' tally.
+    pub tally: GroupTally,
+    /// The steps taken (the grid's count).
+    pub steps: usize,
+    /// The lanes whose state or a recorded channel became non-finite.
+    pub faulted: Mask,
+}
+
+/// What a group's run is: parameters, initial state, constant inputs, the grid and the method.
+#[derive(Debug, Clone, Copy)]
+pub struct GroupJob<'a, P, const NX: usize, const NU: usize> {
+    /// The group's parameters.
+    pub params: &'a P,
+    /// The initial state.
+    pub x0: [V; NX],
+    /// The constant inputs.
+    pub u: [V; NU],
+    /// The time grid.
+    pub grid: FixedGrid,
+    /// The method.
+    pub method: FixedStep,
+    /// A row after every this many steps (and after the last).
+    pub record_every: usize,
+}
+
+/// One RK4 step from `k1` = f(y) already evaluated (the order of operations of
+/// [`super::rk4_group`]).
+#[inline(always)]
+fn rk4_from<P, const NX: usize, const NU: usize>(
+    f: impl Fn(&P, &[V; NX], &[V; NU]) -> [V; NX],
+    p: &P,
+    y: &[V; NX],
+    k1: &[V; NX],
+    u: &[V; NU],
+    h: f64,
+) -> [V; NX] {
+    let half = 0.5 * h;
+    let k2 = f(p, &add_scaled(y, half, k1), u);
+    let k3 = f(p, &add_scaled(y, half, &k2), u);
+    let k4 = f(p, &add_scaled(y, h, &k3), u);
+    let sixth = h / 6.0;
+    components(|j, l| y[j].0[l] + sixth * (k1[j].0[l] + 2.0 * k2[j].0[l] + 2.0 * k3[j].0[l] + k4[j].0[l]))
+}
+
+/// The run loop with the right-hand side `f` (see the module docs).
+#[cfg_attr(not(debug_assertions), inline(always))]
+pub(super) fn run<L: LaneRecord<NX, NU>, const NX: usize, const NU: usize>(
+    job: GroupJob<'_, L::Params, NX, NU>,
+    f: impl Fn(&L::Params, &[V; NX], &[V; NU]) -> [V; NX] + Copy,
+) -> GroupRun<NX> {
+    let GroupJob { params: p, x0, u, grid, method, record_every } = job;
+    let mut x = x0;
+    let mut slope = f(p, &x, &u);
+    let first = L::channels(&x, &slope);
+    let mut tally = GroupTally::first(grid.t0, first);
+    let mut ok = super::st::finite(&x) & first.finite();
+    let mut have_slope = true;
+    let mut countdown = record_every;
+    let mut t = grid.t0;
+    for i in 0..grid.n {
+        if !ok.any() {
+            break;
+        }
+        let t1 = grid.end_of(i);
+        // Every step is exactly h but the last, which lands on the end time (`FixedGrid::run`).
+        let h = if i + 1 == grid.n { t1 - t } else { grid.h };
+        let k1 = if have_slope { slope } else { f(p, &x, &u) };
+        let next = match method {
+            FixedStep::Rk4 => rk4_from(f, p, &x, &k1, &u, h),
+            FixedStep::Euler => add_scaled(&x, h, &k1),
+        };
+        ok = ok & super::st::finite(&next);
+        countdown -= 1;
+        have_slope = countdown == 0 || i + 1 == grid.n;
+        if have_slope {
+            slope = f(p, &next, &u);
+            let c = L::channels(&next, &slope);
+            ok = ok & c.finite();
+            tally.add(t1, c);
+            countdown = record_every;
+        }
+        x = next;
+        t = t1;
+    }
+    GroupRun { x, tally, steps: grid.n, faulted: !ok }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_tally_takes_peaks_of_magnitudes_and_sums_segments() {
+        let c = |x: f64, lat: f64| Channels {
+            cg_x: V::splat(x),
+            cg_y: V::splat(0.0),
+            yaw_rate: V::splat(-lat),
+            lat_accel: V::splat(lat),
+            speed: V::splat(1.0),
+            steer: V::splat(0.0),
+        };
+        let mut t = GroupTally::first(0.0, c(0.0, 1.0));
+        t.add(0.5, c(3.0, -4.0));
+        t.add(1.0, c(7.0, 2.0));
+        assert_eq!(t.peak_lat_accel, V::splat(4.0));
+        assert_eq!(t.peak_yaw_rate, V::splat(4.0));
+        assert_eq!(t.distance, V::splat(7.0));
+        assert_eq!((t.last_time, t.last.lat_accel), (1.0, V::splat(2.0)));
+    }
+}

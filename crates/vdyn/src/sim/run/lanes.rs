@@ -1,0 +1,341 @@
+//! Runs on the lane engine: many runs of one model, [`W`] at a time, each with the result
+//! [`simulate_keeping`] gives it with [`Rows::Last`] (the summary and the last row).
+//!
+//! A run goes on the lane engine when it is the plain fixed-step loop under constant inputs:
+//! RK4 or Euler, raw inputs (`Control::Raw`), no stop events, a model without wheel loads or a
+//! hitch, a step within the stability limit at the initial state, finite numbers, and the checks
+//! of [`simulate`] passed. Every other run, and every run whose state or recorded outputs become
+//! non-finite on the lane engine, runs on the scalar engine, which is the reference (and whose
+//! errors, partial rows and warnings are the ones a user sees).
+//!
+//! The lane engine's numbers agree with the scalar engine's within 10⁻¹² of the state's scale
+//! (the right-hand sides in lanes agree with the scalar ones; the lateral acceleration's sine
+//! and cosine are the lane kernels', within 2 ulp of the platform's); they do not depend on the
+//! other runs of the group, on the thread or on the shard, because each lane is computed alone
+//! and a run's engine depends on the run alone.
+
+use super::{Recorded, Rows, RunSpec, SimError, StopReason, simulate_keeping};
+use super::{checked_roles, columns, recording::Layout, row_at, summary::Tally};
+use crate::integrate::{FixedGrid, FixedStep};
+use crate::lane_engine::{GroupJob, LaneRecord, Level, V, W};
+use crate::sim::Control;
+use crate::sim::loads::WheelLoads;
+
+/// One run: its model, initial state and spec.
+#[derive(Debug, Clone)]
+pub struct LaneRun<M, const NX: usize> {
+    /// The model, configured.
+    pub model: M,
+    /// The initial state.
+    pub x0: [f64; NX],
+    /// What to run.
+    pub spec: RunSpec,
+}
+
+/// Runs `runs` as [`simulate_keeping`] with [`Rows::Last`] would, in order: those that qualify
+/// (see the module docs) in groups of [`W`] on the lane engine at `level`, the others on the
+/// scalar engine. `gravity` [m/s²] is for the summary in g.
+///
+/// # Errors
+///
+/// Each run's own, as [`simulate_keeping`] gives it.
+///
+/// ```
+/// use vdyn::Vehicle;
+/// use vdyn::lane_engine::{Level, StLanes};
+/// use vdyn::models::st::SingleTrack;
+/// use vdyn::sim::{Control, LaneRun, Rows, RunSpec, SolverSettings, StopEvents, simulate_keeping, simulate_lanes};
+/// let model = SingleTrack::new(&Vehicle::preset("bmw-320i")?)?;
+/// let run = |v: f64| LaneRun {
+///     model,
+///     x0: [0.0, 0.0, 0.0, v, 0.0, 0.0, 0.0],
+///     spec: RunSpec {
+///         solver: SolverSettings::default(),
+///         duration: 1.0,
+///         stop: StopEvents::default(),
+///         control: Control::Raw(vec![0.05, 0.0]),
+///         footprint: None,
+///     },
+/// };
+/// let runs: Vec<_> = (0..10).map(|k| run(10.0 + k as f64)).collect();
+/// let lanes = simulate_lanes::<StLanes, 7, 2>(&runs, Level::Baseline, 9.81);
+/// let scalar = simulate_keeping(&model, runs[3].x0, &runs[3].spec, 9.81, Rows::Last)?;
+/// let lane = lanes[3].as_ref().unwrap();
+/// let peak = |r: &vdyn::sim::Recorded| r.summary.peak_lat_accel_mps2;
+/// assert!((peak(lane) - peak(&scalar)).abs() <= 1e-12 * peak(&scalar));
+/// assert_eq!(lane.rows.len(), 1);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn simulate_lanes<L, const NX: usize, const NU: usize>(
+    runs: &[LaneRun<L::Scalar, NX>],
+    level: Level,
+    gravity: f64,
+) -> Vec<Result<Recorded, SimError>>
+where
+    L: LaneRecord<NX, NU>,
+    L::Scalar: WheelLoads + Copy,
+{
+    let scalar = |r: &LaneRun<L::Scalar, NX>| simulate_keeping(&r.model, r.x0, &r.spec, gravity, Rows::Last);
+    let mut out: Vec<Option<Result<Recorded, SimError>>> = runs.iter().map(|_| None).collect();
+    // Groups of runs that share a grid and the model's code paths, in order.
+    let mut groups: Vec<(Key, Vec<Member<NU>>)> = Vec::new();
+    for (i, r) in runs.iter().enumerate() {
+        let ready = L::compatible(&r.model, &r.model).then(|| lane_ready::<L::Scalar, NX, NU>(r)).flatten();
+        let Some((key, u)) = ready else {
+            out[i] = Some(scalar(r));
+            continue;
+        };
+        let open = groups.iter_mut().find(|(k, members)| {
+            *k == key
+                && members.len() < W
+                && members.first().is_some_and(|&(j, _)| L::compatible(&runs[j].model, &r.model))
+        });
+        match open {
+            Some((_, members)) => members.push((i, u)),
+            None => groups.push((key, vec![(i, u)])),
+        }
+    }
+    for (key, members) in &groups {
+        let Some(&(first, _)) = members.first() else { continue };
+        let lane = |k: usize| members[k.min(members.len() - 1)];
+        let params = L::params(std::array::from_fn(|k| &runs[lane(k).0].model));
+        let x0 = std::array::from_fn(|j| V(std::array::from_fn(|k| runs[lane(k).0].x0[j])));
+        let u = std::array::from_fn(|j| V(std::array::from_fn(|k| lane(k).1[j])));
+        let job = GroupJob {
+            params: &params,
+            x0,
+            u,
+            grid: FixedGrid::new(0.0, key.duration, key.step),
+            method: key.method,
+            record_every: key.record_every,
+        };
+        let run = crate::lane_engine::run_group::<L, NX, NU>(job, level);
+        let model = &runs[first].model;
+        let (names, units) = columns(model);
+        let layout = Layout::of(model);
+        for (k, &(i, u)) in members.iter().enumerate() {
+            let r = &runs[i];
+            if run.faulted.lane(k) {
+                out[i] = Some(scalar(r));
+                continue;
+            }
+            let t = &run.tally;
+            let tally = Tally::of_channels(
+                t.peak_lat_accel.0[k],
+                t.peak_yaw_rate.0[k],
+                t.distance.0[k],
+                t.last_time,
+                [t.last.cg_x.0[k], t.last.cg_y.0[k]],
+                t.last.yaw_rate.0[k],
+                t.last.lat_accel.0[k],
+                t.last.speed.0[k],
+                t.last.steer.0[k],
+            );
+            let summary =
+                tally.summary(&r.model, None, r.spec.solver.method, StopReason::Duration, run.steps, gravity);
+            let x: [f64; NX] = std::array::from_fn(|j| run.x[j].0[k]);
+            let row = row_at(&r.model, t.last_time, &x, &u, layout);
+            out[i] = Some(Ok(Recorded {
+                columns: names.clone(),
+                units: units.clone(),
+                rows: vec![row],
+                summary,
+                course: None,
+            }));
+        }
+    }
+    out.into_iter().zip(runs).map(|(o, r)| o.unwrap_or_else(|| scalar(r))).collect()
+}
+
+/// A run of a group: its index among the runs and its constant inputs.
+type Member<const NU: usize> = (usize, [f64; NU]);
+
+/// What a group shares: the grid and the method.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Key {
+    duration: f64,
+    step: f64,
+    record_every: usize,
+    method: FixedStep,
+}
+
+/// The group key and the constant inputs of a run that can go on the lane engine (the module
+/// docs list the conditions), or `None`.
+fn lane_ready<M, const NX: usize, const NU: usize>(r: &LaneRun<M, NX>) -> Option<(Key, [f64; NU])>
+where
+    M: WheelLoads<State = [f64; NX], Input = [f64; NU]>,
+{
+    checked_roles(&r.model, &r.spec).ok()?;
+    let s = r.spec.solver;
+    let method = s.method.fixed()?;
+    let Control::Raw(raw) = &r.spec.control else { return None };
+    let stop = r.spec.stop;
+    if stop.speed_zero || stop.wheel_lift || stop.cone_hit {
+        return None;
+    }
+    let u: [f64; NU] = std::array::from_fn(|j| raw.get(j).copied().unwrap_or(f64::NAN));
+    if u.iter().chain(&r.x0).any(|v| !v.is_finite()) {
+        return None;
+    }
+    if r.model.wheel_loads(&r.x0).is_some() || r.model.outputs(&r.x0, &u).hitch_angle.is_some() {
+        return None;
+    }
+    if crate::sim::stability::fixed_step_stability(&r.model, &r.x0, &u, method, s.step).is_some() {
+        return None;
+    }
+    Some((Key { duration: r.spec.duration, step: s.step, record_every: s.record_every, method }, u))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Vehicle;
+    use crate::integrate::Method;
+    use crate::lane_engine::StLanes;
+    use crate::models::Arithmetic;
+    use crate::models::st::SingleTrack;
+    use crate::sim::{SolverSettings, StopEvents};
+
+    fn st() -> SingleTrack {
+        SingleTrack::new(&Vehicle::preset("bmw-320i").unwrap()).unwrap()
+    }
+
+    fn spec(method: Method, record_every: usize, duration: f64, u: [f64; 2]) -> RunSpec {
+        RunSpec {
+            solver: SolverSettings { method, record_every, ..SolverSettings::default() },
+            duration,
+            stop: StopEvents::default(),
+            control: Control::Raw(u.to_vec()),
+            footprint: None,
+        }
+    }
+
+    /// Runs through every regime of `st`: reverse, the low-speed band, cruising, braking to a
+    /// stop, and a last step shortened to land on the end time.
+    fn runs() -> Vec<LaneRun<SingleTrack, 7>> {
+        let mut out = Vec::new();
+        for (k, &v) in [-3.0, 0.0, 0.3, 0.8, 5.0, 15.0, 25.0, 40.0, 12.0, 2.0, 30.0].iter().enumerate() {
+            let (method, every) = if k % 3 == 0 { (Method::Euler, 7) } else { (Method::Rk4, 1 + k % 2) };
+            let u = [0.04 * (k as f64 - 5.0) / 5.0, if k % 4 == 1 { -6.0 } else { 0.5 }];
+            let x0 = [1.0, -2.0, 0.01 * k as f64, v, 0.3, 0.05, 0.01];
+            out.push(LaneRun { model: st(), x0, spec: spec(method, every, 1.0005, u) });
+        }
+        out
+    }
+
+    fn scalar(r: &LaneRun<SingleTrack, 7>) -> Result<Recorded, SimError> {
+        simulate_keeping(&r.model, r.x0, &r.spec, 9.81, Rows::Last)
+    }
+
+    fn levels() -> Vec<Level> {
+        Level::ALL.into_iter().filter(|l| l.available()).collect()
+    }
+
+    /// Two results of one run agree: the same shape, stop reason, steps and warnings, and
+    /// every number within 1e-12 of its scale (1 or its magnitude).
+    fn assert_close(a: &Recorded, b: &Recorded) {
+        let (sa, sb) = (&a.summary, &b.summary);
+        assert_eq!((sa.stop_reason, sa.steps, sa.end_time_s), (sb.stop_reason, sb.steps, sb.end_time_s));
+        assert_eq!(sa.warnings, sb.warnings);
+        let close = |x: f64, y: f64| (x - y).abs() <= 1e-12 * x.abs().max(y.abs()).max(1.0);
+        for (x, y) in [
+            (sa.peak_lat_accel_mps2, sb.peak_lat_accel_mps2),
+            (sa.peak_lat_accel_g, sb.peak_lat_accel_g),
+            (sa.peak_yaw_rate_radps, sb.peak_yaw_rate_radps),
+            (sa.final_speed_mps, sb.final_speed_mps),
+            (sa.distance_m, sb.distance_m),
+        ] {
+            assert!(close(x, y), "{x} against {y}");
+        }
+        assert_eq!(sa.yaw_rate_gain_per_s.is_some(), sb.yaw_rate_gain_per_s.is_some());
+        assert_eq!(a.columns, b.columns);
+        assert_eq!(a.rows.len(), 1);
+        assert_eq!(b.rows.len(), 1);
+        for (x, y) in a.rows[0].iter().zip(&b.rows[0]) {
+            assert!(close(*x, *y), "row: {x} against {y}");
+        }
+    }
+
+    #[test]
+    fn lane_runs_agree_with_the_scalar_engine_in_every_regime_at_every_level() {
+        let runs = runs();
+        // Every one of them goes on the lane engine (none falls back before it starts).
+        assert!(runs.iter().all(|r| lane_ready::<SingleTrack, 7, 2>(r).is_some()));
+        for level in levels() {
+            let lanes = simulate_lanes::<StLanes, 7, 2>(&runs, level, 9.81);
+            assert_eq!(lanes.len(), runs.len());
+            for (r, got) in runs.iter().zip(&lanes) {
+                let want = scalar(r).unwrap();
+                assert_close(got.as_ref().unwrap(), &want);
+            }
+        }
+    }
+
+    #[test]
+    fn a_lane_run_does_not_depend_on_its_group_or_the_level() {
+        let runs = runs();
+        let levels = levels();
+        let first = simulate_lanes::<StLanes, 7, 2>(&runs, levels[0], 9.81);
+        // Each run alone, and the runs in reverse order (other neighbours, other lanes).
+        let reversed: Vec<_> = runs.iter().rev().cloned().collect();
+        let back = simulate_lanes::<StLanes, 7, 2>(&reversed, levels[0], 9.81);
+        for (i, r) in runs.iter().enumerate() {
+            let alone = simulate_lanes::<StLanes, 7, 2>(std::slice::from_ref(r), levels[0], 9.81);
+            let a = first[i].as_ref().unwrap();
+            for other in [&alone[0], &back[runs.len() - 1 - i]] {
+                let b = other.as_ref().unwrap();
+                assert_eq!(format!("{:?}", a.summary), format!("{:?}", b.summary));
+                assert!(a.rows[0].iter().zip(&b.rows[0]).all(|(x, y)| x.to_bits() == y.to_bits()));
+            }
+        }
+        for &level in &levels[1..] {
+            let other = simulate_lanes::<StLanes, 7, 2>(&runs, level, 9.81);
+            for (a, b) in first.iter().zip(&other) {
+                let (a, b) = (a.as_ref().unwrap(), b.as_ref().unwrap());
+                assert_eq!(format!("{:?}", a.summary), format!("{:?}", b.summary), "{level}");
+            }
+        }
+    }
+
+    #[test]
+    fn runs_the_lane_engine_cannot_take_give_the_scalar_engines_result_exactly() {
+        let base = runs().swap_remove(5);
+        let mut parity = base.clone();
+        parity.model.arithmetic = Arithmetic::Parity;
+        let mut stopping = base.clone();
+        stopping.spec.stop.speed_zero = true;
+        let mut adaptive = base.clone();
+        adaptive.spec.solver.method = Method::Dopri5;
+        let mut bad = base.clone();
+        bad.spec.duration = -1.0;
+        // A step far beyond the stability limit: the scalar engine's warning or error.
+        let mut coarse = base.clone();
+        coarse.spec.solver.step = 0.2;
+        let mut non_finite = base.clone();
+        non_finite.x0[3] = f64::NAN;
+        let runs = vec![parity, stopping, adaptive, bad, coarse, non_finite, base];
+        for level in levels() {
+            let lanes = simulate_lanes::<StLanes, 7, 2>(&runs, level, 9.81);
+            for (r, got) in runs.iter().zip(&lanes).take(6) {
+                let want = scalar(r);
+                assert_eq!(format!("{got:?}"), format!("{want:?}"));
+            }
+        }
+        assert!(scalar(&runs[3]).unwrap_err().to_string().contains("duration"));
+    }
+
+    #[test]
+    fn a_run_that_blows_up_on_the_lane_engine_is_the_scalar_engines_error() {
+        // The largest position and a speed that moves it beyond: x overflows in the first step.
+        let mut r = runs().swap_remove(5);
+        r.x0[0] = f64::MAX;
+        r.x0[3] = 1e300;
+        r.x0[4] = 0.0;
+        let want = scalar(&r);
+        assert!(want.is_err(), "{want:?}");
+        for level in levels() {
+            let got = simulate_lanes::<StLanes, 7, 2>(std::slice::from_ref(&r), level, 9.81);
+            assert_eq!(format!("{:?}", got[0]), format!("{want:?}"));
+        }
+    }
+}
