@@ -300,3 +300,36 @@ fn json_and_a_csv_on_stdout_is_an_error_and_json_alone_writes_no_csv() {
         v["rows"].as_array().unwrap().iter().map(|r| r["values"][0].as_f64().unwrap()).collect();
     assert_eq!(speeds, [10.0, 20.0]);
 }
+
+/// `vdyn sweep args…` with `VDYN_SIMD` set: its standard output.
+fn sweep_at(simd: &str, args: &[&str]) -> String {
+    let out = vdyn().env("VDYN_SIMD", simd).args([&["sweep"], args].concat()).output().unwrap();
+    assert!(out.status.success(), "VDYN_SIMD={simd}: {}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8(out.stdout).unwrap()
+}
+
+#[test]
+fn st_members_on_the_lane_engine_agree_with_the_scalar_engine_and_a_bad_level_is_named() {
+    // 12 members: a full group of eight and a short one, through braking and the low-speed band.
+    let mut args = vec!["--model", "st", "--vehicle", "bmw-320i", "--init", "0,0,0,20,0,0,0"];
+    args.extend(["--input", "0.05,-4", "--duration", "3", "--vary", "init.v=1..30", "--runs", "12"]);
+    let scalar = sweep_at("off", &args);
+    let lanes = sweep_at("baseline", &args);
+    assert_eq!(sweep_at("auto", &args).lines().count(), 13);
+    let header: Vec<&str> = scalar.lines().next().unwrap().split(',').collect();
+    assert_eq!(lanes.lines().next().unwrap().split(',').collect::<Vec<_>>(), header);
+    for (a, b) in scalar.lines().zip(lanes.lines()).skip(1) {
+        for ((name, x), y) in header.iter().zip(a.split(',')).zip(b.split(',')) {
+            match (x.parse::<f64>(), y.parse::<f64>()) {
+                (Ok(x), Ok(y)) => {
+                    assert!((x - y).abs() <= 1e-12 * x.abs().max(1.0), "{name}: {x} against {y}")
+                }
+                _ => assert_eq!(x, y, "{name}"),
+            }
+        }
+    }
+    let out = vdyn().env("VDYN_SIMD", "sse9").args([&["sweep"], &args[..]].concat()).output().unwrap();
+    assert_eq!(out.status.code(), Some(1), "{out:?}");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("VDYN_SIMD=`sse9`") && err.contains("expected auto"), "{err}");
+}
