@@ -2,7 +2,8 @@
 # Measures vdyn against the CommonRoad Python package (commonroad-vehicle-models 3.0.2), side by
 # side in one run on this machine: the single-track model `st` of the BMW 320i, plain RK4 at a
 # fixed step of 1 ms, the same initial state and inputs. Prints both throughputs, their ratio, and
-# how far apart the two final states are after the peer's run length.
+# how far apart the two final states are after the peer's run length; then the throughput of a
+# batch of 4096 such vehicles on one core against the package's, as a paired median.
 #
 # Usage: bench/compare-peer.sh [PEER_SECONDS] [VDYN_SECONDS]
 #   PEER_SECONDS  simulated time for the Python run (default 10 s = 10,000 steps)
@@ -56,4 +57,27 @@ print(f"CommonRoad Python st + RK4: {peer['steps_per_second']:,.0f} steps/s ({pe
 print(f"vdyn st + RK4:              {vdyn_rate:,.0f} steps/s ({steps} steps, wall time incl. start-up)")
 print(f"ratio vdyn / CommonRoad:    {vdyn_rate / peer['steps_per_second']:,.0f}x")
 print(f"final states after {peer['steps']} steps agree to {diff:.2e} (max relative difference)")
+PY
+
+# Batch throughput per core: 4096 `st` vehicles on one thread (the lane engine at this CPU's best
+# level, or the level VDYN_SIMD names) against the package's single RK4 loop, as a paired median:
+# five pairs, each a package run straight before a vdyn run, since the package's speed moves by
+# about ±15 % between runs. The ratio of each pair, then their median and range.
+cargo build --release --quiet -p vdyn --example batch_rate
+pairs=()
+for _ in 1 2 3 4 5; do
+  p=$("$venv/bin/python" bench/commonroad_st_rk4.py "$peer_seconds" "$step")
+  b=$(target/release/examples/batch_rate 2)
+  pairs+=("$p" "$b")
+done
+python3 - "${pairs[@]}" <<'PY'
+import json, statistics, sys
+runs = [json.loads(a) for a in sys.argv[1:]]
+ratios = []
+for peer, batch in zip(runs[0::2], runs[1::2]):
+    ratios.append(batch["steps_per_second"] / peer["steps_per_second"])
+    print(f"pair: CommonRoad {peer['steps_per_second']:,.0f} steps/s, vdyn batch ({batch['engine']}) "
+          f"{batch['steps_per_second']:,.0f} vehicle-steps/s: {ratios[-1]:,.0f}x")
+print(f"batch / CommonRoad per core, paired median of {len(ratios)}: {statistics.median(ratios):,.0f}x "
+      f"(range {min(ratios):,.0f}-{max(ratios):,.0f}x)")
 PY
