@@ -586,8 +586,10 @@ impl Measurement for ProcessCpuTime {
 }
 
 /// 200 runs of `st` for 2 s (RK4 at 1 ms, initial speeds 10 to 30 m/s), through the sweep on a
-/// one-thread pool and through `simulate` run after run, recording every step and every 100th.
+/// one-thread pool (on the scalar engine, `off`, and on the lane engine at each level) and
+/// through `simulate` run after run, recording every step and every 100th.
 fn sweep_overhead(c: &mut Criterion<ProcessCpuTime>) {
+    use vdyn::lane_engine::{Engine, Level};
     let v = bmw();
     let st = SingleTrack::new(&v).expect("st");
     let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("pool");
@@ -626,9 +628,15 @@ fn sweep_overhead(c: &mut Criterion<ProcessCpuTime>) {
                     .sum::<usize>()
             })
         });
-        group.bench_function(format!("st_200_runs_of_2s_sweep_every_{every}"), |b| {
-            b.iter(|| pool.install(|| vdyn::sweep::run(&sweep, &SweepOptions::default(), &())).members.len())
-        });
+        // The sweep on the scalar engine and on the lane engine at each level this CPU has.
+        let mut engines = vec![Engine::Scalar];
+        engines.extend(Level::ALL.into_iter().filter(|l| l.available()).map(Engine::Lanes));
+        for engine in engines {
+            let options = SweepOptions { engine, ..SweepOptions::default() };
+            group.bench_function(format!("st_200_runs_of_2s_sweep_every_{every}_{}", engine.name()), |b| {
+                b.iter(|| pool.install(|| vdyn::sweep::run(&sweep, &options, &())).members.len())
+            });
+        }
     }
     group.finish();
 }
