@@ -6,8 +6,8 @@
 //! stick–slip brake and the grade ([`LowSpeed::Physical`]) or CommonRoad's clipped acceleration
 //! ([`LowSpeed::CommonRoad`]), both as masks.
 
-use super::st::{Limits, Longitudinal, finite, stick_slip};
-use super::{LaneModel, Mask, V, W, select};
+use super::st::{Limits, Longitudinal, stick_slip};
+use super::{LaneModel, Mask, V, W, finite, select};
 use crate::models::LowSpeed;
 use crate::models::constraints::InputLimits;
 use crate::models::ks::KinematicSingleTrack;

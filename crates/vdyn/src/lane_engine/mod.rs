@@ -77,7 +77,7 @@ mod vector;
 pub use ks::{KsLanes, KstLanes};
 pub use record::{Channels, GroupJob, GroupRun, GroupTally, LaneRecord};
 pub use st::StLanes;
-pub use vector::{Mask, V, select};
+pub use vector::{Mask, V, finite, select};
 
 use crate::batch::StateDomain;
 use crate::integrate::FixedStep;

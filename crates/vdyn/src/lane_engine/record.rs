@@ -17,7 +17,7 @@
 //! numbers are not used, and the caller runs that vehicle again on the scalar engine, whose
 //! fault handling (the partial rows, the error naming the state) is the reference.
 
-use super::{LaneModel, Mask, V, add_scaled, components, select};
+use super::{LaneModel, Mask, V, add_scaled, components, finite, select};
 use crate::integrate::{FixedGrid, FixedStep};
 
 /// A model whose runs can be recorded lane-wise: the summary's channels from a group's state
@@ -49,7 +49,7 @@ impl Channels {
     /// The lanes whose every channel is finite.
     #[inline(always)]
     fn finite(&self) -> Mask {
-        super::st::finite(&[self.cg_x, self.cg_y, self.yaw_rate, self.lat_accel, self.speed, self.steer])
+        finite(&[self.cg_x, self.cg_y, self.yaw_rate, self.lat_accel, self.speed, self.steer])
     }
 }
 
@@ -160,7 +160,7 @@ pub(super) fn run<L: LaneRecord<NX, NU>, const NX: usize, const NU: usize>(
     let mut slope = f(p, &x, &u);
     let first = L::channels(&x, &slope);
     let mut tally = GroupTally::first(grid.t0, first);
-    let mut ok = super::st::finite(&x) & first.finite();
+    let mut ok = finite(&x) & first.finite();
     let mut have_slope = true;
     let mut countdown = record_every;
     let mut t = grid.t0;
@@ -176,7 +176,7 @@ pub(super) fn run<L: LaneRecord<NX, NU>, const NX: usize, const NU: usize>(
             FixedStep::Rk4 => rk4_from(f, p, &x, &k1, &u, h),
             FixedStep::Euler => add_scaled(&x, h, &k1),
         };
-        ok = ok & super::st::finite(&next);
+        ok = ok & finite(&next);
         countdown -= 1;
         have_slope = countdown == 0 || i + 1 == grid.n;
         if have_slope {

@@ -17,7 +17,7 @@
 //! Sources: Althoff & Würsching, "CommonRoad: Vehicle Models", 2020, Sec. 5, and the module docs
 //! of [`crate::models::st`] for vdyn's low-speed band.
 
-use super::{LaneModel, Mask, V, W, select};
+use super::{LaneModel, Mask, V, W, finite, select};
 use crate::models::longitudinal::STICK_TIME;
 use crate::models::st::{LOW_SPEED_BAND, SingleTrack};
 use crate::models::{Arithmetic, LowSpeed};
@@ -382,16 +382,4 @@ impl super::LaneRecord<7, 2> for StLanes {
 #[inline(always)]
 pub(super) fn lanes<T>(models: &[&T; W], f: impl Fn(&T) -> f64) -> V {
     V(std::array::from_fn(|k| f(models[k])))
-}
-
-/// The lanes whose every component is finite.
-#[inline(always)]
-pub(super) fn finite<const N: usize>(x: &[V; N]) -> Mask {
-    // Lanes outer, components inner, as in `components`, so that the lane loop vectorises.
-    let mut out = Mask::none();
-    for (lane, o) in out.0.iter_mut().enumerate() {
-        let all = x.iter().fold(true, |all, c| all & (c.0[lane].abs() < f64::INFINITY));
-        *o = 0u64.wrapping_sub(u64::from(all));
-    }
-    out
 }

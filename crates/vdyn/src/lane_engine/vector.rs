@@ -211,3 +211,15 @@ impl Not for Mask {
         Mask(self.0.map(|m| !m))
     }
 }
+
+/// The lanes whose every component is finite.
+#[inline(always)]
+pub fn finite<const N: usize>(x: &[V; N]) -> Mask {
+    // Lanes outer, components inner, as in the engine's `components`, so that the lane loop vectorises.
+    let mut out = Mask::none();
+    for (lane, o) in out.0.iter_mut().enumerate() {
+        let all = x.iter().fold(true, |all, c| all & (c.0[lane].abs() < f64::INFINITY));
+        *o = 0u64.wrapping_sub(u64::from(all));
+    }
+    out
+}
