@@ -32,6 +32,8 @@ pub struct KinematicParams {
     wheelbase: V,
     /// Trailer wheelbase l_wbt [m] (`kst`; 1 for `ks`, unused).
     trailer_wheelbase: V,
+    /// CG to rear axle b [m] (`ks`'s outputs; 0 for `kst`, unused).
+    cg_to_rear: V,
     /// CommonRoad's low speed (true) or the physical demand, shared by the group.
     commonroad: bool,
 }
@@ -42,8 +44,7 @@ impl KinematicParams {
         limits: [&InputLimits; W],
         gear: [crate::models::Gear; W],
         grade: [Grade; W],
-        wheelbase: V,
-        trailer_wheelbase: V,
+        [wheelbase, trailer_wheelbase, cg_to_rear]: [V; 3],
         low_speed: LowSpeed,
     ) -> Self {
         KinematicParams {
@@ -51,6 +52,7 @@ impl KinematicParams {
             long: Longitudinal::of(limits, gear, grade),
             wheelbase,
             trailer_wheelbase,
+            cg_to_rear,
             commonroad: low_speed == LowSpeed::CommonRoad,
         }
     }
@@ -87,8 +89,7 @@ impl LaneModel<5, 2> for KsLanes {
             m.map(|m| &m.limits),
             m.map(|m| m.gear),
             m.map(|m| m.grade),
-            V(m.map(|m| m.wheelbase)),
-            V::splat(1.0),
+            [V(m.map(|m| m.wheelbase)), V::splat(1.0), V(m.map(|m| m.cg_to_rear))],
             m[0].low_speed,
         )
     }
@@ -101,6 +102,31 @@ impl LaneModel<5, 2> for KsLanes {
     #[inline(always)]
     fn in_domain(_: &KinematicParams, x: &[V; 5]) -> Mask {
         finite(x)
+    }
+}
+
+impl super::LaneRecord<5, 2> for KsLanes {
+    /// `ks`'s outputs (`rear_axle_outputs`): the CG b ahead of the rear axle along ψ, its speed
+    /// v / cos β with β = atan(b tan δ / L), ψ̇ = f₄ and a_y = b ψ̈ + v ψ̇ with
+    /// ψ̈ = (v̇ tan δ + v δ̇ / cos² δ) / L.
+    #[inline(always)]
+    fn channels(p: &KinematicParams, x: &[V; 5], f: &[V; 5]) -> super::Channels {
+        let (b, l) = (p.cg_to_rear, p.wheelbase);
+        let (sd, cd) = x[2].sin_cos();
+        let tan = sd / cd;
+        let beta = (tan * b / l).atan();
+        let (_, cos_beta) = beta.sin_cos();
+        let (sin_yaw, cos_yaw) = x[4].sin_cos();
+        let yaw_rate = f[4];
+        let yaw_accel = (f[3] * tan + x[3] * f[2] / (cd * cd)) / l;
+        super::Channels {
+            cg_x: x[0] + b * cos_yaw,
+            cg_y: x[1] + b * sin_yaw,
+            yaw_rate,
+            lat_accel: b * yaw_accel + x[3] * yaw_rate,
+            speed: x[3] / cos_beta,
+            steer: x[2],
+        }
     }
 }
 
@@ -118,8 +144,7 @@ impl LaneModel<6, 2> for KstLanes {
             m.map(|m| &m.limits),
             m.map(|m| m.gear),
             m.map(|m| m.grade),
-            V(m.map(|m| m.wheelbase)),
-            V(m.map(|m| m.trailer_wheelbase)),
+            [V(m.map(|m| m.wheelbase)), V(m.map(|m| m.trailer_wheelbase)), V::splat(0.0)],
             m[0].low_speed,
         )
     }

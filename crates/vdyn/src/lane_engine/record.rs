@@ -24,8 +24,8 @@ use crate::integrate::{FixedGrid, FixedStep};
 /// and derivative.
 pub trait LaneRecord<const NX: usize, const NU: usize>: LaneModel<NX, NU> {
     /// The channels the summary tallies at a recorded state `x` with derivative `f` (the scalar
-    /// model's `outputs`, restricted to them).
-    fn channels(x: &[V; NX], f: &[V; NX]) -> Channels;
+    /// model's `outputs`, restricted to them), with the group's parameters `p`.
+    fn channels(p: &Self::Params, x: &[V; NX], f: &[V; NX]) -> Channels;
 }
 
 /// The outputs a run summary tallies, one lane per vehicle.
@@ -158,7 +158,7 @@ pub(super) fn run<L: LaneRecord<NX, NU>, const NX: usize, const NU: usize>(
     let GroupJob { params: p, x0, u, grid, method, record_every } = job;
     let mut x = x0;
     let mut slope = f(p, &x, &u);
-    let first = L::channels(&x, &slope);
+    let first = L::channels(p, &x, &slope);
     let mut tally = GroupTally::first(grid.t0, first);
     let mut ok = finite(&x) & first.finite();
     let mut have_slope = true;
@@ -181,7 +181,7 @@ pub(super) fn run<L: LaneRecord<NX, NU>, const NX: usize, const NU: usize>(
         have_slope = countdown == 0 || i + 1 == grid.n;
         if have_slope {
             slope = f(p, &next, &u);
-            let c = L::channels(&next, &slope);
+            let c = L::channels(p, &next, &slope);
             ok = ok & c.finite();
             tally.add(t1, c);
             countdown = record_every;

@@ -363,7 +363,7 @@ impl LaneModel<7, 2> for StLanes {
 impl super::LaneRecord<7, 2> for StLanes {
     /// `st`'s outputs (`cg_outputs`): a_y = v̇ sin β + v (ψ̇ + β̇) cos β.
     #[inline(always)]
-    fn channels(x: &[V; 7], f: &[V; 7]) -> super::Channels {
+    fn channels(_: &StParams, x: &[V; 7], f: &[V; 7]) -> super::Channels {
         let (v, beta) = (x[3], x[6]);
         let course_rate = x[5] + f[6];
         let (sin, cos) = beta.sin_cos();

@@ -102,7 +102,8 @@ pub fn run_kind_keeping(
 
 /// [`run_kind_keeping`] with [`Rows::Last`] of each of `members` (a vehicle, initial state and
 /// run each, or the error of making them), in order, on the lane engine at `level` where the
-/// model has a lane form and the run qualifies ([`crate::sim::simulate_lanes`]), else on the
+/// model has a lane form with its summary's channels (`st`, `ks`) and the run qualifies
+/// ([`crate::sim::simulate_lanes`]), else on the
 /// scalar engine. The members of a call should share a model kind's code paths (a sweep's do);
 /// each member's result is the same whatever the others are.
 ///
@@ -115,24 +116,40 @@ pub fn run_kind_lanes<V: std::borrow::Borrow<Vehicle>>(
     gravity: f64,
     level: crate::lane_engine::Level,
 ) -> Vec<Result<Recorded, JobError>> {
-    use crate::lane_engine::StLanes;
-    use crate::models::st::SingleTrack;
-    use crate::sim::run::{LaneRun, simulate_lanes};
-    if kind != ModelKind::St {
-        return members
+    use crate::lane_engine::{KsLanes, StLanes};
+    use crate::models::{ks::KinematicSingleTrack, st::SingleTrack};
+    match kind {
+        ModelKind::St => lanes_of::<StLanes, V, 7, 2>(members, SingleTrack::new, gravity, level),
+        ModelKind::Ks => lanes_of::<KsLanes, V, 5, 2>(members, KinematicSingleTrack::new, gravity, level),
+        _ => members
             .into_iter()
             .map(|m| {
                 let (vehicle, initial, spec) = m?;
                 run_kind_keeping(kind, vehicle.borrow(), &initial, &spec, gravity, Rows::Last)
             })
-            .collect();
+            .collect(),
     }
+}
+
+/// [`run_kind_lanes`] for a model with a lane form `L`, built by `build`.
+fn lanes_of<L, V, const NX: usize, const NU: usize>(
+    members: Vec<Result<(V, Initial, RunSpec), JobError>>,
+    build: fn(&Vehicle) -> Result<L::Scalar, ModelError>,
+    gravity: f64,
+    level: crate::lane_engine::Level,
+) -> Vec<Result<Recorded, JobError>>
+where
+    L: crate::lane_engine::LaneRecord<NX, NU>,
+    L::Scalar: WheelLoads + Copy,
+    V: std::borrow::Borrow<Vehicle>,
+{
+    use crate::sim::run::{LaneRun, simulate_lanes};
     // The members that have a model and an initial state, as runs; the others keep their error.
     let mut out: Vec<Option<Result<Recorded, JobError>>> = Vec::with_capacity(members.len());
     let mut runs = Vec::with_capacity(members.len());
     for m in members {
         let run = m.and_then(|(vehicle, initial, spec)| {
-            let mut model = SingleTrack::new(vehicle.borrow())?;
+            let mut model = build(vehicle.borrow())?;
             model.configure(&spec.solver.model_options());
             let x0 = initial_state(&model, &initial)?;
             Ok(LaneRun { model, x0, spec })
@@ -145,10 +162,11 @@ pub fn run_kind_lanes<V: std::borrow::Borrow<Vehicle>>(
             Err(e) => out.push(Some(Err(e))),
         }
     }
-    let mut done = simulate_lanes::<StLanes, 7, 2>(&runs, level, gravity).into_iter();
+    let mut done = simulate_lanes::<L, NX, NU>(&runs, level, gravity).into_iter();
     out.into_iter()
         .map(|o| match o {
             Some(err) => err,
+            // `simulate_lanes` gives one result per run.
             None => done.next().map_or_else(
                 || {
                     Err(JobError::Sim(SimError::Invalid {

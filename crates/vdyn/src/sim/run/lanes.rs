@@ -2,8 +2,8 @@
 //! [`simulate_keeping`] gives it with [`Rows::Last`] (the summary and the last row).
 //!
 //! A run goes on the lane engine when it is the plain fixed-step loop under constant inputs:
-//! RK4 or Euler, raw inputs (`Control::Raw`), no stop events, a model without wheel loads or a
-//! hitch, a step within the stability limit at the initial state, finite numbers, and the checks
+//! RK4 or Euler, raw inputs (`Control::Raw`), no stop events, a model with a lane form and its
+//! summary's channels ([`LaneRecord`]: `st` and `ks`) without wheel loads or a hitch, a step within the stability limit at the initial state, finite numbers, and the checks
 //! of [`simulate`] passed. Every other run, and every run whose state or recorded outputs become
 //! non-finite on the lane engine, runs on the scalar engine, which is the reference (and whose
 //! errors, partial rows and warnings are the ones a user sees).
@@ -266,6 +266,31 @@ mod tests {
             assert_eq!(lanes.len(), runs.len());
             for (r, got) in runs.iter().zip(&lanes) {
                 let want = scalar(r).unwrap();
+                assert_close(got.as_ref().unwrap(), &want);
+            }
+        }
+    }
+
+    #[test]
+    fn ks_lane_runs_agree_with_the_scalar_engine_at_every_level() {
+        use crate::lane_engine::KsLanes;
+        use crate::models::ks::KinematicSingleTrack;
+        let ks = KinematicSingleTrack::new(&Vehicle::preset("bmw-320i").unwrap()).unwrap();
+        let runs: Vec<LaneRun<KinematicSingleTrack, 5>> = [-3.0, 0.0, 0.3, 5.0, 15.0, 30.0, 22.0, 9.0, 1.0]
+            .iter()
+            .enumerate()
+            .map(|(k, &v)| {
+                let (method, every) = if k % 3 == 0 { (Method::Euler, 3) } else { (Method::Rk4, 1) };
+                let u = [0.05 * (k as f64 - 4.0) / 4.0, if k % 4 == 1 { -6.0 } else { 0.8 }];
+                let x0 = [2.0, 1.0, 0.03 * (k as f64 - 4.0), v, -0.4];
+                LaneRun { model: ks, x0, spec: spec(method, every, 1.0005, u) }
+            })
+            .collect();
+        assert!(runs.iter().all(|r| lane_ready::<KinematicSingleTrack, 5, 2>(r).is_some()));
+        for level in levels() {
+            let lanes = simulate_lanes::<KsLanes, 5, 2>(&runs, level, 9.81);
+            for (r, got) in runs.iter().zip(&lanes) {
+                let want = simulate_keeping(&r.model, r.x0, &r.spec, 9.81, Rows::Last).unwrap();
                 assert_close(got.as_ref().unwrap(), &want);
             }
         }
