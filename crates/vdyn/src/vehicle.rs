@@ -272,6 +272,54 @@ pub struct Pac2002Coefficients {
     pub r_vy6: f64,
 }
 
+impl Pac2002Coefficients {
+    /// The coefficients' bit patterns, in declaration order.
+    #[inline(always)]
+    fn bits(&self) -> [u64; 32] {
+        [
+            self.p_cx1.to_bits(),
+            self.p_dx1.to_bits(),
+            self.p_dx3.to_bits(),
+            self.p_ex1.to_bits(),
+            self.p_kx1.to_bits(),
+            self.p_hx1.to_bits(),
+            self.p_vx1.to_bits(),
+            self.r_bx1.to_bits(),
+            self.r_bx2.to_bits(),
+            self.r_cx1.to_bits(),
+            self.r_ex1.to_bits(),
+            self.r_hx1.to_bits(),
+            self.p_cy1.to_bits(),
+            self.p_dy1.to_bits(),
+            self.p_dy3.to_bits(),
+            self.p_ey1.to_bits(),
+            self.p_ky1.to_bits(),
+            self.p_hy1.to_bits(),
+            self.p_hy3.to_bits(),
+            self.p_vy1.to_bits(),
+            self.p_vy3.to_bits(),
+            self.r_by1.to_bits(),
+            self.r_by2.to_bits(),
+            self.r_by3.to_bits(),
+            self.r_cy1.to_bits(),
+            self.r_ey1.to_bits(),
+            self.r_hy1.to_bits(),
+            self.r_vy1.to_bits(),
+            self.r_vy3.to_bits(),
+            self.r_vy4.to_bits(),
+            self.r_vy5.to_bits(),
+            self.r_vy6.to_bits(),
+        ]
+    }
+
+    /// Whether every coefficient has the same bits as in `other` (unlike `==`, which takes 0
+    /// and −0 as equal and NaN as unequal): the tire gives the same bits with either.
+    #[inline(always)]
+    pub fn same_bits(&self, other: &Pac2002Coefficients) -> bool {
+        self.bits() == other.bits()
+    }
+}
+
 /// An on-axle trailer (CommonRoad `trailer`, used by the `kst` model).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -355,27 +355,51 @@ pub fn forces_lanes<const N: usize, C: LaneCoefficients<N>>(
     let bk_yk = each2(b_yk, kappa_s, |b, k| b * k);
     let vy6_s = each2(c!(r_vy6), s, |v, s| v * s);
 
-    // The seven inner arctangents, then the six outer ones.
-    let (a_x, a_y) = (lanes::atan(bk_x), lanes::atan(ba_y));
-    let (a0_xa, a_xa) = (lanes::atan(b0_xa), lanes::atan(ba_xa));
-    let (a0_yk, a_yk) = (lanes::atan(b0_yk), lanes::atan(bk_yk));
+    // The seven inner arctangents, then the six outer ones, two arrays at a time: `pair!(f; a, b)`
+    // is the lane-wise function `f` of the arrays `a` and `b` of `N` lanes, as one array of `2N`
+    // where that fills a register the two would half fill: four and four (the wheels of `mb`) as
+    // eight, one AVX-512 register, and two and two (the axles of `std`) as four, one AVX2 one,
+    // with the per-call work (the range test of the sines) once. A lane's bits do not depend on
+    // its position or its neighbours, so this changes no result; `N` is a constant and the
+    // choice folds away. (A macro, not a function taking `f`: `f` must inline into the caller,
+    // which is compiled for the dispatch level; called through a function pointer it would be
+    // the baseline x86-64 code.)
+    macro_rules! pair {
+        ($f:path; $a:expr, $b:expr) => {{
+            let (a, b): ([f64; N], [f64; N]) = ($a, $b);
+            macro_rules! joined {
+                ($m:literal) => {{
+                    let mut x = [0.0; $m];
+                    x[..N].copy_from_slice(&a);
+                    x[N..].copy_from_slice(&b);
+                    let y = $f(x);
+                    (std::array::from_fn(|i| y[i]), std::array::from_fn(|i| y[N + i]))
+                }};
+            }
+            match N {
+                4 => joined!(8),
+                2 => joined!(4),
+                _ => ($f(a), $f(b)),
+            }
+        }};
+    }
+    let (a_x, a_y) = pair!(lanes::atan; bk_x, ba_y);
+    let (a0_xa, a_xa) = pair!(lanes::atan; b0_xa, ba_xa);
+    let (a0_yk, a_yk) = pair!(lanes::atan; b0_yk, bk_yk);
     let a_vy6 = lanes::atan(vy6_s);
     let (e_x, e_y, e_xa, e_yk) = (c!(p_ex1), c!(p_ey1), c!(r_ex1), c!(r_ey1));
     let (c_xa, c_yk) = (c!(r_cx1), c!(r_cy1));
-    let o_x = lanes::atan(inner(bk_x, a_x, e_x));
-    let o_y = lanes::atan(inner(ba_y, a_y, e_y));
-    let o0_xa = lanes::atan(inner(b0_xa, a0_xa, e_xa));
-    let o_xa = lanes::atan(inner(ba_xa, a_xa, e_xa));
-    let o0_yk = lanes::atan(inner(b0_yk, a0_yk, e_yk));
-    let o_yk = lanes::atan(inner(bk_yk, a_yk, e_yk));
+    let (o_x, o_y) = pair!(lanes::atan; inner(bk_x, a_x, e_x), inner(ba_y, a_y, e_y));
+    let (o0_xa, o_xa) = pair!(lanes::atan; inner(b0_xa, a0_xa, e_xa), inner(ba_xa, a_xa, e_xa));
+    let (o0_yk, o_yk) = pair!(lanes::atan; inner(b0_yk, a0_yk, e_yk), inner(bk_yk, a_yk, e_yk));
 
-    // The sines and cosines.
-    let sin_x = lanes::sin(each3(c_x, o_x, s_vx, |c, o, v| c * o + v));
-    let sin_y = lanes::sin(each2(c_y, o_y, |c, o| c * o));
-    let cos0_xa = lanes::cos(each2(c_xa, o0_xa, |c, o| c * o));
-    let cos_xa = lanes::cos(each2(c_xa, o_xa, |c, o| c * o));
-    let cos0_yk = lanes::cos(each2(c_yk, o0_yk, |c, o| c * o));
-    let cos_yk = lanes::cos(each2(c_yk, o_yk, |c, o| c * o));
+    // The sines and cosines, two arrays at a time.
+    let (sin_x, sin_y) =
+        pair!(lanes::sin; each3(c_x, o_x, s_vx, |c, o, v| c * o + v), each2(c_y, o_y, |c, o| c * o));
+    let (cos0_xa, cos_xa) =
+        pair!(lanes::cos; each2(c_xa, o0_xa, |c, o| c * o), each2(c_xa, o_xa, |c, o| c * o));
+    let (cos0_yk, cos_yk) =
+        pair!(lanes::cos; each2(c_yk, o0_yk, |c, o| c * o), each2(c_yk, o_yk, |c, o| c * o));
     let sin_vy = lanes::sin(each2(c!(r_vy5), a_vy6, |v, a| v * a));
 
     // The forces; a zero load has none.
@@ -475,6 +499,11 @@ impl TireModel for CommonRoadPac2002 {
         arithmetic: Arithmetic,
     ) -> ([f64; N], [f64; N]) {
         match arithmetic {
+            // The same tire on every wheel (CommonRoad's vehicles): one set of coefficients,
+            // broadcast, instead of one gathered per lane; the same bits either way.
+            Arithmetic::Fast if tires.iter().all(|t| t.coefficients.same_bits(&tires[0].coefficients)) => {
+                forces_lanes(&tires[0].coefficients, fz, kappa, alpha, gamma)
+            }
             Arithmetic::Fast => forces_lanes(tires.map(|t| &t.coefficients), fz, kappa, alpha, gamma),
             Arithmetic::Parity => {
                 let (mut fx, mut fy) = ([0.0; N], [0.0; N]);
