@@ -499,9 +499,12 @@ impl TireModel for CommonRoadPac2002 {
         arithmetic: Arithmetic,
     ) -> ([f64; N], [f64; N]) {
         match arithmetic {
-            // The same tire on every wheel (CommonRoad's vehicles): one set of coefficients,
-            // broadcast, instead of one gathered per lane; the same bits either way.
-            Arithmetic::Fast if tires.iter().all(|t| t.coefficients.same_bits(&tires[0].coefficients)) => {
+            // The same tire on the four wheels of `mb` (CommonRoad's vehicles): one set of
+            // coefficients, broadcast, instead of one gathered per lane; the same bits either
+            // way. (For the two axles of `std` the test measured slower than the gathers.)
+            Arithmetic::Fast
+                if N == 4 && tires.iter().all(|t| t.coefficients.same_bits(&tires[0].coefficients)) =>
+            {
                 forces_lanes(&tires[0].coefficients, fz, kappa, alpha, gamma)
             }
             Arithmetic::Fast => forces_lanes(tires.map(|t| &t.coefficients), fz, kappa, alpha, gamma),
