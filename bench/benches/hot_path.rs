@@ -411,7 +411,7 @@ fn runs_measured<T: Measurement>(c: &mut Criterion<T>, name: &str) {
     group.bench_function("mb_simulate_engine", |b| {
         b.iter(|| simulate(black_box(&mb), x0, &spec, G).expect("run").rows.len())
     });
-    let mb_parity = mb.clone().with_arithmetic(vdyn::models::Arithmetic::Parity);
+    let mb_parity = mb.with_arithmetic(vdyn::models::Arithmetic::Parity);
     group.bench_function("mb_parity", |b| b.iter(|| run_model(black_box(&mb_parity), x0, black_box(INPUT))));
     // `std` with its default options (the tire works on non-zero slips through most of the run).
     let std = SingleTrackDrift::new(&v).expect("std");
@@ -634,6 +634,34 @@ fn sweep_overhead(c: &mut Criterion<ProcessCpuTime>) {
         for engine in engines {
             let options = SweepOptions { engine, ..SweepOptions::default() };
             group.bench_function(format!("st_200_runs_of_2s_sweep_every_{every}_{}", engine.name()), |b| {
+                b.iter(|| pool.install(|| vdyn::sweep::run(&sweep, &options, &())).members.len())
+            });
+        }
+    }
+    // `mb`: 40 runs of 2 s, recording every step and every 100th, on each engine.
+    for every in [1, 100] {
+        let spec = RunSpec {
+            solver: SolverSettings {
+                method: Method::Rk4,
+                step: STEP,
+                record_every: every,
+                ..SolverSettings::default()
+            },
+            duration: 2.0,
+            stop: StopEvents::default(),
+            control: Control::Raw(INPUT.to_vec()),
+            footprint: None,
+        };
+        let prepared =
+            Prepared { kind: vdyn::models::ModelKind::Mb, initial: Initial::Core(CORE), spec: spec.clone() };
+        let vary = [VarySpec::parse("init.v=10..30").expect("vary")];
+        let units = vdyn::UnitContext::default();
+        let sweep = Sweep::new(v.clone(), prepared, &vary, Sampling::Grid, 40, 1, &units).expect("sweep");
+        let mut engines = vec![Engine::Scalar];
+        engines.extend(Level::ALL.into_iter().filter(|l| l.available()).map(Engine::Lanes));
+        for engine in engines {
+            let options = SweepOptions { engine, ..SweepOptions::default() };
+            group.bench_function(format!("mb_40_runs_of_2s_sweep_every_{every}_{}", engine.name()), |b| {
                 b.iter(|| pool.install(|| vdyn::sweep::run(&sweep, &options, &())).members.len())
             });
         }

@@ -284,7 +284,7 @@ impl TireModelArgs {
                 let name = self.coefficients_of.as_deref().unwrap_or("bmw-320i");
                 let vehicle =
                     vdyn::Vehicle::load(name, &edge.ctx).map_err(|e| anyhow!("--coefficients-of: {e}"))?;
-                let Some(p) = vehicle.tire.clone() else {
+                let Some(p) = vehicle.tire else {
                     bail!("--coefficients-of: vehicle `{name}` has no [tire] PAC2002 coefficients");
                 };
                 let variant = Pac2002Variant::parse(&self.pac2002_variant).ok_or_else(|| {

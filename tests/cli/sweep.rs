@@ -309,7 +309,7 @@ fn sweep_at(simd: &str, args: &[&str]) -> String {
 }
 
 #[test]
-fn st_members_on_the_lane_engine_agree_with_the_scalar_engine_and_a_bad_level_is_named() {
+fn st_and_mb_members_on_the_lane_engine_agree_with_the_scalar_engine_and_a_bad_level_is_named() {
     // 12 members: a full group of eight and a short one, through braking and the low-speed band.
     let mut args = vec!["--model", "st", "--vehicle", "bmw-320i", "--init", "0,0,0,20,0,0,0"];
     args.extend(["--input", "0.05,-4", "--duration", "3", "--vary", "init.v=1..30", "--runs", "12"]);
@@ -328,6 +328,11 @@ fn st_members_on_the_lane_engine_agree_with_the_scalar_engine_and_a_bad_level_is
             }
         }
     }
+    // `mb` with CommonRoad's tire: the lane engine's summary is the scalar engine's, byte for
+    // byte, across the dynamic speeds and the low-speed band (9 members: a group and one more).
+    let mut mb = vec!["--model", "mb", "--vehicle", "bmw-320i", "--init", "0,0,0,20,0,0,0"];
+    mb.extend(["--input", "0.1,-3", "--duration", "0.5", "--vary", "init.v=2..30", "--runs", "9"]);
+    assert_eq!(sweep_at("baseline", &mb), sweep_at("off", &mb));
     let out = vdyn().env("VDYN_SIMD", "sse9").args([&["sweep"], &args[..]].concat()).output().unwrap();
     assert_eq!(out.status.code(), Some(1), "{out:?}");
     let err = String::from_utf8_lossy(&out.stderr);

@@ -22,8 +22,8 @@ use vdyn::units::Dimension;
 /// `"parity"`; `commonroad=True` for all of CommonRoad's behaviour (parity arithmetic and its
 /// low-speed switches); `threads` (None: all cores when n is large, 1: the calling thread).
 ///
-/// `st`, `ks` and `kst` in the fast arithmetic step eight vehicles at a time on the library's lane
-/// engine, with the CPU's widest vector instructions; the environment variable `VDYN_SIMD`
+/// `st`, `ks`, `kst` and `mb` (with CommonRoad's tire) in the fast arithmetic step eight vehicles
+/// at a time on the library's lane engine, with the CPU's widest vector instructions; the environment variable `VDYN_SIMD`
 /// (`avx512`, `avx2`, `baseline`, or `off` for one vehicle at a time) picks the level, read
 /// when the batch is made.
 ///

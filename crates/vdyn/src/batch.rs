@@ -18,7 +18,8 @@
 //!   parameters, e.g. a mass per environment for domain randomisation).
 //! - Large batches are stepped on several threads (rayon); every vehicle's result is the same
 //!   whatever the thread count, since vehicles do not interact.
-//! - `st`, `ks` and `kst` in the fast arithmetic are stepped by the lane engine
+//! - `st`, `ks`, `kst` and `mb` (CommonRoad's tire) in the fast arithmetic are stepped by the
+//!   lane engine
 //!   ([`crate::lane_engine`]: eight vehicles at a time with the CPU's vector instructions,
 //!   within 10⁻¹² of the state's largest component of the scalar engine, the same bits at every
 //!   dispatch level, lane position and thread count); the other models, and the parity
@@ -185,10 +186,31 @@ impl StateDomain for KinematicSingleTrackTrailer {
     }
 }
 
-/// `mb`: roll and pitch of the sprung mass below 90° (the model has no rollover mechanics).
-impl<T: crate::tire::TireModel> StateDomain for MultiBody<T> {
+/// `mb`'s domain: finite, with roll and pitch of the sprung mass below 90° (the model has no
+/// rollover mechanics).
+fn mb_in_domain(x: &[f64; 29]) -> bool {
+    x.iter().all(|v| v.is_finite()) && x[6].abs() < FRAC_PI_2 && x[8].abs() < FRAC_PI_2
+}
+
+/// `mb` with CommonRoad's PAC2002 tire, which has a lane form.
+impl StateDomain for MultiBody {
     fn in_domain(&self, x: &[f64; 29]) -> bool {
-        x.iter().all(|v| v.is_finite()) && x[6].abs() < FRAC_PI_2 && x[8].abs() < FRAC_PI_2
+        mb_in_domain(x)
+    }
+
+    fn step_lanes(rows: LaneRows<'_, Self>) -> bool {
+        lane_engine::step_rows::<lane_engine::MbLanes, 29, 2>(rows)
+    }
+
+    fn lanes_supported(models: &[Self]) -> bool {
+        lane_engine::supported::<lane_engine::MbLanes, 29, 2>(models)
+    }
+}
+
+/// `mb` with the vehicle's own tires, on the scalar engine.
+impl StateDomain for MultiBody<AnyTire> {
+    fn in_domain(&self, x: &[f64; 29]) -> bool {
+        mb_in_domain(x)
     }
 }
 
@@ -579,7 +601,7 @@ impl AnyBatch {
             AnyModel::StdTires(m) => AnyBatch::StdTires(Batch::new((**m).clone(), n)?),
             AnyModel::Stn(m) => AnyBatch::Stn(Batch::new((**m).clone(), n)?),
             AnyModel::StnTires(m) => AnyBatch::StnTires(Batch::new((**m).clone(), n)?),
-            AnyModel::Mb(m) => AnyBatch::Mb(Batch::new((**m).clone(), n)?),
+            AnyModel::Mb(m) => AnyBatch::Mb(Batch::new(**m, n)?),
             AnyModel::MbTires(m) => AnyBatch::MbTires(Batch::new((**m).clone(), n)?),
             AnyModel::Rigid6(m) => AnyBatch::Rigid6(Batch::new(**m, n)?),
         })

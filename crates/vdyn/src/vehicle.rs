@@ -234,7 +234,7 @@ pub struct MultibodyParameters {
 
 /// PAC2002 (Magic Formula) tire coefficients, the subset CommonRoad's models use (CommonRoad
 /// Table 7). The names are the standard's own coefficient names, which every tire engineer knows.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 #[allow(missing_docs)] // each field is a Magic Formula coefficient named as in PAC2002
 pub struct Pac2002Coefficients {

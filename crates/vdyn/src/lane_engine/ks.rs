@@ -126,6 +126,7 @@ impl super::LaneRecord<5, 2> for KsLanes {
             lat_accel: b * yaw_accel + x[3] * yaw_rate,
             speed: x[3] / cos_beta,
             steer: x[2],
+            lifted: super::Mask::none(),
         }
     }
 }

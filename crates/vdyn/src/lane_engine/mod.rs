@@ -32,8 +32,8 @@
 //! two engines agree bit for bit; elsewhere the platform's `libm` and the lane kernels differ by
 //! at most 2 ulp per call, and the tests bound the difference of whole steps by
 //! 10⁻¹² · max(‖x‖∞, 1), the state's largest component setting its scale). Models in [`crate::models::Arithmetic::Parity`] stay
-//! on the scalar engine, as do the models without a lane form (`pm`, `std`, `stn`, `mb`,
-//! `rigid6`) and DOPRI5.
+//! on the scalar engine, as do the models without a lane form (`pm`, `std`, `stn`, `rigid6`),
+//! `mb` with tires other than CommonRoad's PAC2002, and DOPRI5.
 //!
 //! # Dispatch
 //!
@@ -70,11 +70,13 @@
 //! scalar model with a call of [`step_rows`]; `Batch` then uses it.
 
 mod ks;
+mod mb;
 mod record;
 mod st;
 mod vector;
 
 pub use ks::{KsLanes, KstLanes};
+pub use mb::{MbLanes, MbParams};
 pub use record::{Channels, GroupJob, GroupRun, GroupTally, LaneRecord};
 pub use st::StLanes;
 pub use vector::{Mask, V, finite, select};
@@ -556,12 +558,15 @@ fn groups<L: LaneModel<NX, NU>, const NX: usize, const NU: usize>(
         states.chunks_mut(W).zip(done.chunks_mut(W)).zip(u.chunks(W * NU)).enumerate()
     {
         let len = states.len();
-        let params = match (shared_params, shared) {
-            (Some(p), _) => p,
-            _ => {
+        // By reference: a model's parameters in lanes may be kilobytes (`mb`'s carry its tires).
+        let own;
+        let params = match &shared_params {
+            Some(p) => p,
+            None => {
                 let start = first + g * W;
                 let Some(base) = models.get(start) else { return };
-                L::params(std::array::from_fn(|k| models.get(start + k.min(len - 1)).unwrap_or(base)))
+                own = L::params(std::array::from_fn(|k| models.get(start + k.min(len - 1)).unwrap_or(base)));
+                &own
             }
         };
         let (mut x, mut uu) = ([V::splat(0.0); NX], [V::splat(0.0); NU]);
@@ -578,7 +583,7 @@ fn groups<L: LaneModel<NX, NU>, const NX: usize, const NU: usize>(
             active.set(k, k < len && !done.get(r).copied().unwrap_or(true));
         }
         let was_active = active;
-        advance_group::<L, NX, NU>(&params, &mut x, &uu, &mut active, h, substeps, method, f);
+        advance_group::<L, NX, NU>(params, &mut x, &uu, &mut active, h, substeps, method, f);
         for (k, (s, d)) in states.iter_mut().zip(done.iter_mut()).enumerate() {
             if was_active.lane(k) {
                 for j in 0..NX {

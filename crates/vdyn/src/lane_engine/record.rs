@@ -24,7 +24,8 @@ use crate::integrate::{FixedGrid, FixedStep};
 /// and derivative.
 pub trait LaneRecord<const NX: usize, const NU: usize>: LaneModel<NX, NU> {
     /// The channels the summary tallies at a recorded state `x` with derivative `f` (the scalar
-    /// model's `outputs`, restricted to them), with the group's parameters `p`.
+    /// model's `outputs`, restricted to them, and for a model with wheel loads whether a wheel
+    /// has lifted off, as the scalar summary finds it), with the group's parameters `p`.
     fn channels(p: &Self::Params, x: &[V; NX], f: &[V; NX]) -> Channels;
 }
 
@@ -43,6 +44,9 @@ pub struct Channels {
     pub speed: V,
     /// Front road-wheel angle [rad].
     pub steer: V,
+    /// The lanes with a wheel lifted off (a normal load ≤ 0); none for a model without wheel
+    /// loads.
+    pub lifted: Mask,
 }
 
 impl Channels {
@@ -66,6 +70,8 @@ pub struct GroupTally {
     pub last: Channels,
     /// The last recorded time [s].
     pub last_time: f64,
+    /// The first recorded time with a wheel lifted off [s]; NaN in a lane without one.
+    pub lift_time: V,
 }
 
 impl GroupTally {
@@ -78,6 +84,7 @@ impl GroupTally {
             distance: V::splat(0.0),
             last: c,
             last_time: t,
+            lift_time: select(c.lifted, V::splat(t), V::splat(f64::NAN)),
         }
     }
 
@@ -90,6 +97,8 @@ impl GroupTally {
         self.distance = self.distance + (dx * dx + dy * dy).sqrt();
         self.last = c;
         self.last_time = t;
+        let none_yet = !self.lift_time.equal(self.lift_time);
+        self.lift_time = select(c.lifted & none_yet, V::splat(t), self.lift_time);
     }
 }
 
@@ -205,6 +214,7 @@ mod tests {
             lat_accel: V::splat(lat),
             speed: V::splat(1.0),
             steer: V::splat(0.0),
+            lifted: if x >= 3.0 { Mask::all() } else { Mask::none() },
         };
         let mut t = GroupTally::first(0.0, c(0.0, 1.0));
         t.add(0.5, c(3.0, -4.0));
@@ -213,5 +223,7 @@ mod tests {
         assert_eq!(t.peak_yaw_rate, V::splat(4.0));
         assert_eq!(t.distance, V::splat(7.0));
         assert_eq!((t.last_time, t.last.lat_accel), (1.0, V::splat(2.0)));
+        // The first row with a wheel lifted off sets the lift time; a later one keeps it.
+        assert_eq!(t.lift_time, V::splat(0.5));
     }
 }

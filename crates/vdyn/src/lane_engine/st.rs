@@ -374,6 +374,7 @@ impl super::LaneRecord<7, 2> for StLanes {
             lat_accel: f[3] * sin + v * course_rate * cos,
             speed: v,
             steer: x[2],
+            lifted: super::Mask::none(),
         }
     }
 }

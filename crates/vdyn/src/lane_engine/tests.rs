@@ -67,6 +67,7 @@ fn check_rows<L: LaneModel<NX, NU>, const NX: usize, const NU: usize>(
     h: f64,
     substeps: usize,
     method: FixedStep,
+    exact: bool,
 ) -> Result<(), TestCaseError> {
     let n = x0.len();
     let mut want = x0.to_vec();
@@ -90,6 +91,18 @@ fn check_rows<L: LaneModel<NX, NU>, const NX: usize, const NU: usize>(
         prop_assert!(step_rows::<L, NX, NU>(rows), "the lane engine refused the rows");
         for i in 0..n {
             prop_assert_eq!(done[i], want_done[i], "row {} done at {}", i, level);
+            if exact {
+                let same = got[i].iter().zip(&want[i]).all(|(a, b)| a.to_bits() == b.to_bits());
+                prop_assert!(
+                    same,
+                    "row {} of {} at {}: lanes {:?}, scalar {:?}",
+                    i,
+                    n,
+                    level,
+                    got[i],
+                    want[i]
+                );
+            }
             if let Err(e) = close(&got[i], &want[i]) {
                 return Err(TestCaseError::fail(format!(
                     "row {i} of {n} at {level}, x0 {:?}, u {:?}: {e}",
@@ -162,6 +175,81 @@ fn kst_row() -> impl Strategy<Value = ([f64; 6], [f64; 2], f64)> {
         .prop_map(|((x, y, d, v, p, a), (u1, u2), l)| ([x, y, d, v, p, a], [u1, u2], l))
 }
 
+/// An `mb` row: the core state [x, y, δ, v, ψ, ψ̇, β] through the model's `init`, then roll,
+/// pitch, their rates, vertical offsets and wheel-speed factors; the input; a mass factor.
+type MbRow = ([f64; 7], [f64; 4], f64, [f64; 2], f64);
+
+fn mb_row() -> impl Strategy<Value = MbRow> {
+    let mb_speed = prop_oneof![
+        -15.0f64..45.0,
+        -0.3f64..8.0,
+        prop::sample::select(vec![0.0, 0.1, -0.1, 2.0, 6.0, 5.999, 30.0]),
+    ];
+    (
+        (-50.0f64..50.0, -50.0f64..50.0, -0.5f64..0.5, mb_speed, -10.0f64..10.0, -1.0f64..1.0, -0.2f64..0.2),
+        (-0.1f64..0.1, -0.05f64..0.05, -0.01f64..0.01, 0.8f64..1.2),
+        -0.5f64..0.5,
+        (-0.5f64..0.5, -10.0f64..6.0),
+        0.7f64..1.4,
+    )
+        .prop_map(|((x, y, d, v, p, r, b), body, rate, (u1, u2), m)| {
+            ([x, y, d, v, p, r, b], [body.0, body.1, body.2, body.3], rate, [u1, u2], m)
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    /// `mb`: random states in every speed regime (both low-speed treatments' branches, which
+    /// the lane form hands to the scalar model lane by lane), rolled and pitched bodies, wheels
+    /// slipping, saturating inputs, a mass per vehicle, and for some groups a tire per vehicle;
+    /// every lane the scalar engine's bits.
+    #[test]
+    fn lanes_mb_is_the_scalar_engine_bit_for_bit(
+        rows in prop::collection::vec(mb_row(), 1..12),
+        (low_speed, gear, grade) in options(),
+        tire_per_vehicle in any::<bool>(),
+        h in prop::sample::select(vec![1e-3, 2e-3]),
+        substeps in 1usize..3,
+        method in method(),
+    ) {
+        use crate::models::{VehicleModel, mb::MultiBody};
+        let options = crate::models::ModelOptions { low_speed, gear, grade, ..Default::default() };
+        let mut base = MultiBody::new(&bmw()).unwrap();
+        base.configure(&options);
+        let models: Vec<MultiBody> = rows
+            .iter()
+            .map(|r| {
+                let mut m = MultiBody { m: base.m * r.4, m_s: base.m_s * r.4, i_z: base.i_z * r.4, ..base };
+                if tire_per_vehicle {
+                    for t in &mut m.tires {
+                        t.coefficients.p_dy1 *= r.4.sqrt();
+                    }
+                }
+                m
+            })
+            .collect();
+        let x0: Vec<[f64; 29]> = rows
+            .iter()
+            .zip(&models)
+            .map(|(r, m)| {
+                let mut x = m.init(&r.0).unwrap();
+                let [roll, pitch, offset, spin] = r.1;
+                (x[6], x[7], x[8], x[9]) = (roll, -2.0 * roll, pitch, 0.5 * pitch);
+                (x[11], x[13], x[16], x[18]) = (offset, 0.3 * roll, x[16] + offset, -0.2 * roll);
+                for (k, w) in x[23..27].iter_mut().enumerate() {
+                    *w *= spin + 0.02 * k as f64;
+                }
+                (x[27], x[28]) = (0.1 * offset, -0.1 * offset);
+                x[14] = r.2;
+                x
+            })
+            .collect();
+        let u: Vec<[f64; 2]> = rows.iter().map(|r| r.3).collect();
+        check_rows::<MbLanes, 29, 2>(&models, &x0, &u, h, substeps, method, true)?;
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(128))]
 
@@ -181,7 +269,7 @@ proptest! {
             rows.iter().map(|r| SingleTrack { mass: base.mass * r.2, yaw_inertia: base.yaw_inertia * r.2.sqrt(), ..base }).collect();
         let x0: Vec<[f64; 7]> = rows.iter().map(|r| r.0).collect();
         let u: Vec<[f64; 2]> = rows.iter().map(|r| r.1).collect();
-        check_rows::<StLanes, 7, 2>(&models, &x0, &u, h, substeps, method)?;
+        check_rows::<StLanes, 7, 2>(&models, &x0, &u, h, substeps, method, false)?;
     }
 
     /// `ks`: as for `st`, with the wheelbase varied per vehicle.
@@ -198,7 +286,7 @@ proptest! {
         let models: Vec<_> = rows.iter().map(|r| KinematicSingleTrack { wheelbase: base.wheelbase * r.2, ..base }).collect();
         let x0: Vec<[f64; 5]> = rows.iter().map(|r| [r.0[0], r.0[1], r.0[2], r.0[3], r.0[4]]).collect();
         let u: Vec<[f64; 2]> = rows.iter().map(|r| r.1).collect();
-        check_rows::<KsLanes, 5, 2>(&models, &x0, &u, h, substeps, method)?;
+        check_rows::<KsLanes, 5, 2>(&models, &x0, &u, h, substeps, method, false)?;
     }
 
     /// `kst`: as for `ks`, hitch angles on both sides of the jack-knife stop (out of the domain).
@@ -218,7 +306,7 @@ proptest! {
             .collect();
         let x0: Vec<[f64; 6]> = rows.iter().map(|r| r.0).collect();
         let u: Vec<[f64; 2]> = rows.iter().map(|r| r.1).collect();
-        check_rows::<KstLanes, 6, 2>(&models, &x0, &u, h, substeps, method)?;
+        check_rows::<KstLanes, 6, 2>(&models, &x0, &u, h, substeps, method, false)?;
     }
 }
 

@@ -33,6 +33,32 @@ binary!(Sub, sub, -=);
 binary!(Mul, mul, *=);
 binary!(Div, div, /=);
 
+/// A constant and a lane vector: the constant in every lane, then the lane-wise operation (the
+/// same bits as the scalar expression, so that a model's equations read as the scalar ones).
+macro_rules! mixed {
+    ($trait:ident, $f:ident) => {
+        impl $trait<f64> for V {
+            type Output = V;
+            #[inline(always)]
+            fn $f(self, rhs: f64) -> V {
+                self.$f(V::splat(rhs))
+            }
+        }
+        impl $trait<V> for f64 {
+            type Output = V;
+            #[inline(always)]
+            fn $f(self, rhs: V) -> V {
+                V::splat(self).$f(rhs)
+            }
+        }
+    };
+}
+
+mixed!(Add, add);
+mixed!(Sub, sub);
+mixed!(Mul, mul);
+mixed!(Div, div);
+
 impl Neg for V {
     type Output = V;
     #[inline(always)]
@@ -96,6 +122,16 @@ impl V {
         V(out)
     }
 
+    /// The lane-wise [`f64::max`] (a NaN operand gives the other).
+    #[inline(always)]
+    pub fn max(self, rhs: V) -> V {
+        let mut out = self.0;
+        for (o, r) in out.iter_mut().zip(rhs.0) {
+            *o = o.max(r);
+        }
+        V(out)
+    }
+
     /// x clamped to [lo, hi] as [`f64::clamp`] does (below lo gives lo, then above hi gives hi;
     /// NaN stays NaN), without its panic when lo > hi.
     #[inline(always)]
@@ -132,7 +168,9 @@ impl V {
         /// x > y lane by lane.
         gt >,
         /// x ≥ y lane by lane.
-        ge >=
+        ge >=,
+        /// x = y lane by lane (−0 = +0; NaN equals nothing).
+        equal ==
     );
 }
 

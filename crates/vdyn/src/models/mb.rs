@@ -137,7 +137,7 @@ pub static INFO: ModelInfo = ModelInfo {
 /// The multi-body model's parameters (CommonRoad symbols in the field docs), generic over the
 /// tire model `T`: CommonRoad's PAC2002 by default (the presets), any [`TireModel`] otherwise
 /// ([`MultiBody::with_tires`]).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MultiBody<T: TireModel = CommonRoadPac2002> {
     /// Distance from the CG forward to the front axle [m] (CommonRoad `a`, Gillespie `b`); the
     /// vehicle's `cg_to_front_axle`.
@@ -262,8 +262,8 @@ impl MultiBody {
     /// Builds the model with CommonRoad's PAC2002 `[tire]` on every wheel; needs mass, yaw
     /// inertia, wheel radius, track widths, `[multibody]` and `[tire]`.
     pub fn new(v: &Vehicle) -> Result<Self, ModelError> {
-        let tire = CommonRoadPac2002::new(need_group(v, &v.tire, "tire", "the mb model")?.clone());
-        MultiBody::with_tires(v, tire.clone(), tire)
+        let tire = CommonRoadPac2002::new(*need_group(v, &v.tire, "tire", "the mb model")?);
+        MultiBody::with_tires(v, tire, tire)
     }
 
     /// The model with the vehicle's tires: its `[tires]` (any tire model, through [`AnyTire`])
@@ -979,8 +979,8 @@ mod tests {
     fn lane_tires_agree_with_the_tires_one_by_one() {
         let v = Vehicle::preset("bmw-320i").unwrap();
         let lanes = bmw();
-        let tire = CommonRoadPac2002::new(v.tire.clone().unwrap());
-        let one = MultiBody::with_tires(&v, OneByOne(tire.clone()), OneByOne(tire)).unwrap();
+        let tire = CommonRoadPac2002::new(v.tire.unwrap());
+        let one = MultiBody::with_tires(&v, OneByOne(tire), OneByOne(tire)).unwrap();
         let u = [0.3, 2.0];
         let mut x = lanes.init(&[0.0, 0.0, 0.0, 20.0, 0.0, 0.0, 0.0]).unwrap();
         let h = 1e-3;
@@ -995,7 +995,7 @@ mod tests {
                         step as f64 * h
                     );
                 }
-                let pa = lanes.clone().with_arithmetic(Arithmetic::Parity).derivative(&x, &u);
+                let pa = lanes.with_arithmetic(Arithmetic::Parity).derivative(&x, &u);
                 let pb = one.clone().with_arithmetic(Arithmetic::Parity).derivative(&x, &u);
                 assert!(
                     pa.iter().zip(&pb).all(|(a, b)| a.to_bits() == b.to_bits()),

@@ -167,8 +167,8 @@ impl SingleTrackDrift {
     /// Builds the model with CommonRoad's PAC2002 `[tire]` on both axles; needs mass, yaw
     /// inertia, wheel radius, `[multibody]` and `[tire]`.
     pub fn new(v: &Vehicle) -> Result<Self, ModelError> {
-        let tire = CommonRoadPac2002::new(need_group(v, &v.tire, "tire", "the std model")?.clone());
-        SingleTrackDrift::with_tires(v, tire.clone(), tire)
+        let tire = CommonRoadPac2002::new(*need_group(v, &v.tire, "tire", "the std model")?);
+        SingleTrackDrift::with_tires(v, tire, tire)
     }
 
     /// The model with the vehicle's tires: its `[tires]` (any tire model, through [`AnyTire`])

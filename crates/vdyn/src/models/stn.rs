@@ -137,8 +137,8 @@ impl SingleTrackNonlinear {
     ///
     /// [`ModelError::Vehicle`] naming a missing parameter.
     pub fn new(v: &Vehicle) -> Result<Self, ModelError> {
-        let tire = CommonRoadPac2002::new(need_group(v, &v.tire, "tire", "the stn model")?.clone());
-        SingleTrackNonlinear::with_tires(v, tire.clone(), tire)
+        let tire = CommonRoadPac2002::new(*need_group(v, &v.tire, "tire", "the stn model")?);
+        SingleTrackNonlinear::with_tires(v, tire, tire)
     }
 
     /// The model with the vehicle's `[tires]` if it has them (any tire model, through

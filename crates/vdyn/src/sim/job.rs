@@ -102,9 +102,8 @@ pub fn run_kind_keeping(
 
 /// [`run_kind_keeping`] with [`Rows::Last`] of each of `members` (a vehicle, initial state and
 /// run each, or the error of making them), in order, on the lane engine at `level` where the
-/// model has a lane form with its summary's channels (`st`, `ks`) and the run qualifies
-/// ([`crate::sim::simulate_lanes`]), else on the
-/// scalar engine. The members of a call should share a model kind's code paths (a sweep's do);
+/// model has a lane form with its summary's channels (`st`, `ks`, and `mb` with CommonRoad's
+/// tire) and the run qualifies ([`crate::sim::simulate_lanes`]), else on the scalar engine. The members of a call should share a model kind's code paths (a sweep's do);
 /// each member's result is the same whatever the others are.
 ///
 /// # Errors
@@ -116,11 +115,32 @@ pub fn run_kind_lanes<V: std::borrow::Borrow<Vehicle>>(
     gravity: f64,
     level: crate::lane_engine::Level,
 ) -> Vec<Result<Recorded, JobError>> {
-    use crate::lane_engine::{KsLanes, StLanes};
-    use crate::models::{ks::KinematicSingleTrack, st::SingleTrack};
+    use crate::lane_engine::{KsLanes, MbLanes, StLanes};
+    use crate::models::{WithTires, ks::KinematicSingleTrack, mb::MultiBody, st::SingleTrack};
     match kind {
-        ModelKind::St => lanes_of::<StLanes, V, 7, 2>(members, SingleTrack::new, gravity, level),
-        ModelKind::Ks => lanes_of::<KsLanes, V, 5, 2>(members, KinematicSingleTrack::new, gravity, level),
+        ModelKind::St => {
+            lanes_of::<StLanes, V, 7, 2>(kind, members, |v| SingleTrack::new(v).map(Some), gravity, level)
+        }
+        ModelKind::Ks => lanes_of::<KsLanes, V, 5, 2>(
+            kind,
+            members,
+            |v| KinematicSingleTrack::new(v).map(Some),
+            gravity,
+            level,
+        ),
+        // A vehicle with its own `[tires]` runs on the scalar engine.
+        ModelKind::Mb => lanes_of::<MbLanes, V, 29, 2>(
+            kind,
+            members,
+            |v| {
+                Ok(match MultiBody::build(v)? {
+                    WithTires::CommonRoad(model) => Some(model),
+                    WithTires::Custom(_) => None,
+                })
+            },
+            gravity,
+            level,
+        ),
         _ => members
             .into_iter()
             .map(|m| {
@@ -131,10 +151,12 @@ pub fn run_kind_lanes<V: std::borrow::Borrow<Vehicle>>(
     }
 }
 
-/// [`run_kind_lanes`] for a model with a lane form `L`, built by `build`.
+/// [`run_kind_lanes`] for a model with a lane form `L`, built by `build` (`None`: this
+/// vehicle's model has no lane form, and the member runs on the scalar engine).
 fn lanes_of<L, V, const NX: usize, const NU: usize>(
+    kind: ModelKind,
     members: Vec<Result<(V, Initial, RunSpec), JobError>>,
-    build: fn(&Vehicle) -> Result<L::Scalar, ModelError>,
+    build: fn(&Vehicle) -> Result<Option<L::Scalar>, ModelError>,
     gravity: f64,
     level: crate::lane_engine::Level,
 ) -> Vec<Result<Recorded, JobError>>
@@ -144,22 +166,37 @@ where
     V: std::borrow::Borrow<Vehicle>,
 {
     use crate::sim::run::{LaneRun, simulate_lanes};
-    // The members that have a model and an initial state, as runs; the others keep their error.
+    // The members that have a model with a lane form and an initial state, as runs; the others
+    // have their result already (their error, or their run on the scalar engine).
     let mut out: Vec<Option<Result<Recorded, JobError>>> = Vec::with_capacity(members.len());
     let mut runs = Vec::with_capacity(members.len());
     for m in members {
-        let run = m.and_then(|(vehicle, initial, spec)| {
-            let mut model = build(vehicle.borrow())?;
-            model.configure(&spec.solver.model_options());
-            let x0 = initial_state(&model, &initial)?;
-            Ok(LaneRun { model, x0, spec })
-        });
-        match run {
-            Ok(run) => {
-                runs.push(run);
+        let (vehicle, initial, spec) = match m {
+            Ok(member) => member,
+            Err(e) => {
+                out.push(Some(Err(e)));
+                continue;
+            }
+        };
+        let vehicle = vehicle.borrow();
+        let mut model = match build(vehicle) {
+            Ok(Some(model)) => model,
+            Ok(None) => {
+                out.push(Some(run_kind_keeping(kind, vehicle, &initial, &spec, gravity, Rows::Last)));
+                continue;
+            }
+            Err(e) => {
+                out.push(Some(Err(e.into())));
+                continue;
+            }
+        };
+        model.configure(&spec.solver.model_options());
+        match initial_state(&model, &initial) {
+            Ok(x0) => {
+                runs.push(LaneRun { model, x0, spec });
                 out.push(None);
             }
-            Err(e) => out.push(Some(Err(e))),
+            Err(e) => out.push(Some(Err(e.into()))),
         }
     }
     let mut done = simulate_lanes::<L, NX, NU>(&runs, level, gravity).into_iter();

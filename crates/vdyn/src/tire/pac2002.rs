@@ -198,27 +198,80 @@ pub(crate) fn lateral_combined_in<E: Elementary>(
 
 /// Where the lane-wise tire ([`forces_lanes`]) takes its coefficients from: one set shared by
 /// every lane (`&Pac2002Coefficients`: the same tire on every wheel, or one vehicle type in a
-/// batch), or one set per lane (`[&Pac2002Coefficients; N]`: different tires front and rear, or
-/// different vehicles in a batch). A shared set is read once and broadcast; per-lane sets are
-/// gathered, one load per lane and coefficient.
+/// batch), one set per lane (`[&Pac2002Coefficients; N]`: different tires front and rear, or
+/// different vehicles in a batch), or the sets already in lanes (`&Pac2002Lanes<N>`, built
+/// once for many calls). A shared set is read once and broadcast; per-lane sets are gathered,
+/// one load per lane and coefficient; sets in lanes are plain vector loads.
 pub trait LaneCoefficients<const N: usize>: Copy {
-    /// The coefficient that `field` picks, in each lane.
-    fn lane(self, field: impl Fn(&Pac2002Coefficients) -> f64) -> [f64; N];
+    /// The coefficient that `field` picks from a set (or `lanes` from sets in lanes), in each
+    /// lane.
+    fn lane(
+        self,
+        field: impl Fn(&Pac2002Coefficients) -> f64,
+        lanes: impl Fn(&Pac2002Lanes<N>) -> &[f64; N],
+    ) -> [f64; N];
 }
 
 impl<const N: usize> LaneCoefficients<N> for &Pac2002Coefficients {
     #[inline(always)]
-    fn lane(self, field: impl Fn(&Pac2002Coefficients) -> f64) -> [f64; N] {
+    fn lane(
+        self,
+        field: impl Fn(&Pac2002Coefficients) -> f64,
+        _: impl Fn(&Pac2002Lanes<N>) -> &[f64; N],
+    ) -> [f64; N] {
         [field(self); N]
     }
 }
 
 impl<const N: usize> LaneCoefficients<N> for [&Pac2002Coefficients; N] {
     #[inline(always)]
-    fn lane(self, field: impl Fn(&Pac2002Coefficients) -> f64) -> [f64; N] {
+    fn lane(
+        self,
+        field: impl Fn(&Pac2002Coefficients) -> f64,
+        _: impl Fn(&Pac2002Lanes<N>) -> &[f64; N],
+    ) -> [f64; N] {
         self.map(field)
     }
 }
+
+impl<const N: usize> LaneCoefficients<N> for &Pac2002Lanes<N> {
+    #[inline(always)]
+    fn lane(
+        self,
+        _: impl Fn(&Pac2002Coefficients) -> f64,
+        lanes: impl Fn(&Pac2002Lanes<N>) -> &[f64; N],
+    ) -> [f64; N] {
+        *lanes(self)
+    }
+}
+
+/// Declares [`Pac2002Lanes`] with one array per coefficient of [`Pac2002Coefficients`].
+macro_rules! coefficient_lanes {
+    ($($field:ident),* $(,)?) => {
+        /// `N` sets of CommonRoad's PAC2002 coefficients in lanes: each coefficient as an array
+        /// with lane `i` from set `i` (structure of arrays), for [`forces_lanes`].
+        #[derive(Debug, Clone, Copy, PartialEq)]
+        #[allow(missing_docs)] // each field is a Magic Formula coefficient named as in PAC2002
+        pub struct Pac2002Lanes<const N: usize> {
+            $(pub $field: [f64; N],)*
+        }
+
+        impl<const N: usize> Pac2002Lanes<N> {
+            /// The sets `sets` in lanes, lane `i` from `sets[i]`.
+            pub fn of(sets: [&Pac2002Coefficients; N]) -> Pac2002Lanes<N> {
+                // Every coefficient, named (a new one cannot be left out).
+                let Pac2002Coefficients { $($field: _,)* } = *sets[0];
+                Pac2002Lanes { $($field: sets.map(|c| c.$field),)* }
+            }
+        }
+    };
+}
+
+coefficient_lanes!(
+    p_cx1, p_dx1, p_dx3, p_ex1, p_kx1, p_hx1, p_vx1, r_bx1, r_bx2, r_cx1, r_ex1, r_hx1, p_cy1, p_dy1, p_dy3,
+    p_ey1, p_ky1, p_hy1, p_hy3, p_vy1, p_vy3, r_by1, r_by2, r_by3, r_cy1, r_ey1, r_hy1, r_vy1, r_vy3, r_vy4,
+    r_vy5, r_vy6,
+);
 
 /// `f` applied lane by lane to one array.
 #[inline(always)]
@@ -301,7 +354,7 @@ pub fn forces_lanes<const N: usize, C: LaneCoefficients<N>>(
     use crate::lanes;
     macro_rules! c {
         ($field:ident) => {
-            p.lane(|c| c.$field)
+            p.lane(|c| c.$field, |l| &l.$field)
         };
     }
     let s = each(kappa, |k| -k);
@@ -444,7 +497,7 @@ impl Pac2002Variant {
 
 /// CommonRoad's PAC2002 tire as a [`TireModel`]: F_x and F_y with CommonRoad's combined slip
 /// (moments are zero: CommonRoad has none). κ = −s (module docs of [`super`]).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CommonRoadPac2002 {
     /// The coefficients.
     pub coefficients: Pac2002Coefficients,
@@ -520,7 +573,7 @@ impl TireModel for CommonRoadPac2002 {
 
     /// CommonRoad uses the same tire on every wheel: no mirroring.
     fn mirrored(&self) -> Self {
-        self.clone()
+        *self
     }
 
     fn friction(&self, fz: f64) -> Option<(f64, f64)> {
@@ -695,7 +748,7 @@ mod tests {
     const LANE_ULPS_OF_PEAK: f64 = 8.0;
 
     fn scalar_fast(p: &Pac2002Coefficients, fz: f64, kappa: f64, alpha: f64, gamma: f64) -> (f64, f64) {
-        CommonRoadPac2002::new(p.clone()).forces_xy(fz, kappa, alpha, gamma, Arithmetic::Fast)
+        CommonRoadPac2002::new(*p).forces_xy(fz, kappa, alpha, gamma, Arithmetic::Fast)
     }
 
     proptest::proptest! {
@@ -802,7 +855,7 @@ mod tests {
         }
         // The trait's lane method: the fast arithmetic lane-wise, the parity one tire by tire
         // with the platform's functions, bit for bit.
-        let tires = [CommonRoadPac2002::new(p.clone()), CommonRoadPac2002::new(q.clone())];
+        let tires = [CommonRoadPac2002::new(p), CommonRoadPac2002::new(q)];
         let refs = [&tires[0], &tires[1], &tires[0], &tires[1]];
         let fast = CommonRoadPac2002::forces_xy_lanes(refs, fz, kappa, alpha, gamma, Arithmetic::Fast);
         assert_eq!(fast, (fx, fy));

@@ -128,7 +128,7 @@ impl InlineTire {
         };
         if model == "pac2002-commonroad" {
             return match commonroad {
-                Some(p) => Ok(AnyTire::CommonRoad(CommonRoadPac2002::new(p.clone()))),
+                Some(p) => Ok(AnyTire::CommonRoad(CommonRoadPac2002::new(*p))),
                 None => Err(invalid(
                     "`pac2002-commonroad` takes the vehicle's `[tire]` coefficients, and the vehicle has none"
                         .into(),

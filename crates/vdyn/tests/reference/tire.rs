@@ -416,7 +416,7 @@ fn commonroad() -> vdyn::vehicle::Pac2002Coefficients {
 fn commonroad_variant_is_todays_pac2002() {
     // The trait's evaluation composes today's functions in the order std and mb call them.
     let p = commonroad();
-    let t = CommonRoadPac2002::new(p.clone());
+    let t = CommonRoadPac2002::new(p);
     for fz in [1000.0, 4000.0, 6500.0] {
         for s in [-0.4, -0.05, 0.0, 0.03, 0.3] {
             for a in [-0.2, 0.0, 0.07] {
@@ -436,7 +436,7 @@ fn commonroad_variant_is_todays_pac2002() {
 #[test]
 fn standard_variant_differs_from_commonroad_by_exactly_the_listed_terms() {
     let p = commonroad();
-    let cr = CommonRoadPac2002::new(p.clone());
+    let cr = CommonRoadPac2002::new(p);
     // At 4 kN and zero slip: S_Vx inside the sine (CommonRoad) against outside (standard).
     let fz = 4000.0;
     let std4k = pac2002::standard_from_commonroad(&p, fz, 1.0, 0.3).unwrap();
@@ -470,8 +470,7 @@ fn standard_variant_differs_from_commonroad_by_exactly_the_listed_terms() {
             // At γ < 0 the sgn γ shift flips p_hy1 and p_vy1 in CommonRoad's: they differ.
             let (cr_neg, _) = pac2002::lateral(a, -0.05, fz, &p);
             let std_neg = t_pure.evaluate(&TireInput::new(fz, 0.0, a).with_camber(-0.05)).fy;
-            let p_flipped =
-                vdyn::vehicle::Pac2002Coefficients { p_hy1: -p.p_hy1, p_vy1: -p.p_vy1, ..p.clone() };
+            let p_flipped = vdyn::vehicle::Pac2002Coefficients { p_hy1: -p.p_hy1, p_vy1: -p.p_vy1, ..p };
             let t_flip = pac2002::standard_from_commonroad(&p_flipped, fz, 1.0, 0.3).unwrap();
             let mut t_flip_pure = t_flip.clone();
             t_flip_pure.combined = false;

@@ -3,8 +3,9 @@
 //!
 //! A run goes on the lane engine when it is the plain fixed-step loop under constant inputs:
 //! RK4 or Euler, raw inputs (`Control::Raw`), no stop events, a model with a lane form and its
-//! summary's channels ([`LaneRecord`]: `st` and `ks`) without wheel loads or a hitch, a step within the stability limit at the initial state, finite numbers, and the checks
-//! of [`simulate`] passed. Every other run, and every run whose state or recorded outputs become
+//! summary's channels ([`LaneRecord`]: `st`, `ks`, and `mb` with CommonRoad's tire, whose
+//! wheel-lift warning is tallied lane by lane too) without a hitch, a step within the stability
+//! limit at the initial state, finite numbers, and the checks of [`simulate`] passed. Every other run, and every run whose state or recorded outputs become
 //! non-finite on the lane engine, runs on the scalar engine, which is the reference (and whose
 //! errors, partial rows and warnings are the ones a user sees).
 //!
@@ -130,6 +131,7 @@ where
                 t.last.lat_accel.0[k],
                 t.last.speed.0[k],
                 t.last.steer.0[k],
+                Some(t.lift_time.0[k]).filter(|t| !t.is_nan()),
             );
             let summary =
                 tally.summary(&r.model, None, r.spec.solver.method, StopReason::Duration, run.steps, gravity);
@@ -177,7 +179,7 @@ where
     if u.iter().chain(&r.x0).any(|v| !v.is_finite()) {
         return None;
     }
-    if r.model.wheel_loads(&r.x0).is_some() || r.model.outputs(&r.x0, &u).hitch_angle.is_some() {
+    if r.model.outputs(&r.x0, &u).hitch_angle.is_some() {
         return None;
     }
     if crate::sim::stability::fixed_step_stability(&r.model, &r.x0, &u, method, s.step).is_some() {
@@ -292,6 +294,63 @@ mod tests {
             for (r, got) in runs.iter().zip(&lanes) {
                 let want = simulate_keeping(&r.model, r.x0, &r.spec, 9.81, Rows::Last).unwrap();
                 assert_close(got.as_ref().unwrap(), &want);
+            }
+        }
+    }
+
+    /// `mb` on the lane engine is the scalar engine's run exactly: its dynamic equations are the
+    /// scalar model's bit for bit, and its low-speed lanes the scalar model's own; so are the
+    /// summary (peaks, distance, the wheel-lift warning) and the last row.
+    #[test]
+    fn mb_lane_runs_are_the_scalar_engines_at_every_level() {
+        use crate::lane_engine::MbLanes;
+        use crate::models::mb::MultiBody;
+        use crate::models::{LowSpeed, VehicleModel};
+        let base = MultiBody::new(&Vehicle::preset("bmw-320i").unwrap()).unwrap();
+        let runs: Vec<LaneRun<MultiBody, 29>> = [0.0, 3.0, 8.0, 15.0, 25.0, 35.0, -2.0, 12.0, 20.0, 40.0]
+            .iter()
+            .enumerate()
+            .map(|(k, &v)| {
+                let mut model = base;
+                if k % 2 == 1 {
+                    model.low_speed = LowSpeed::CommonRoad;
+                }
+                let (method, every) = if k % 4 == 0 { (Method::Euler, 5) } else { (Method::Rk4, 1 + k % 3) };
+                let u = [0.15 * (k as f64 - 5.0) / 5.0, if k % 3 == 1 { -5.0 } else { 1.0 }];
+                let mut x0 = model.init(&[1.0, -2.0, 0.01 * k as f64, v, 0.2, 0.0, 0.0]).unwrap();
+                if k == 9 {
+                    // The front unsprung mass lifted: both front loads start ≤ 0.
+                    x0[16] = -0.01;
+                }
+                LaneRun { model, x0, spec: spec(method, every, 0.1005, u) }
+            })
+            .collect();
+        assert!(runs.iter().all(|r| lane_ready::<MultiBody, 29, 2>(r).is_some()));
+        // The lanes do carry the runs (none is handed back as faulted).
+        let r = &runs[3];
+        let Control::Raw(raw) = &r.spec.control else { unreachable!("raw inputs") };
+        let job = GroupJob {
+            params: &<MbLanes as crate::lane_engine::LaneModel<29, 2>>::params([&r.model; W]),
+            x0: r.x0.map(V::splat),
+            u: [V::splat(raw[0]), V::splat(raw[1])],
+            grid: FixedGrid::new(0.0, r.spec.duration, r.spec.solver.step),
+            method: FixedStep::Rk4,
+            record_every: 1,
+        };
+        assert!(!crate::lane_engine::run_group::<MbLanes, 29, 2>(job, levels()[0]).faulted.any());
+        let lifted = simulate_keeping(&runs[9].model, runs[9].x0, &runs[9].spec, 9.81, Rows::Last).unwrap();
+        assert!(
+            lifted.summary.warnings.iter().any(|w| matches!(w, crate::sim::Warning::WheelLift { .. })),
+            "{:?}",
+            lifted.summary.warnings
+        );
+        for level in levels() {
+            let lanes = simulate_lanes::<MbLanes, 29, 2>(&runs, level, 9.81);
+            for (r, got) in runs.iter().zip(&lanes) {
+                let want = simulate_keeping(&r.model, r.x0, &r.spec, 9.81, Rows::Last).unwrap();
+                let got = got.as_ref().unwrap();
+                assert_eq!(format!("{:?}", got.summary), format!("{:?}", want.summary), "{level}");
+                assert!(got.rows[0].iter().zip(&want.rows[0]).all(|(a, b)| a.to_bits() == b.to_bits()));
             }
         }
     }

@@ -292,10 +292,10 @@ impl Tally {
         Tally { path: reference.map(|_| PathErrors::default()), ..Tally::default() }
     }
 
-    /// The tally of a run without a reference path, wheel loads or hitch whose rows were
-    /// tallied elsewhere (the lane engine, [`crate::lane_engine::GroupTally`]): the peaks [m/s²,
-    /// rad/s], the distance [m], and the last row's time [s], CG [m], yaw rate [rad/s], lateral
-    /// acceleration [m/s²], speed [m/s] and road-wheel angle [rad].
+    /// The tally of a run without a reference path or hitch whose rows were tallied elsewhere
+    /// (the lane engine, [`crate::lane_engine::GroupTally`]): the peaks [m/s², rad/s], the
+    /// distance [m], the last row's time [s], CG [m], yaw rate [rad/s], lateral acceleration
+    /// [m/s²], speed [m/s] and road-wheel angle [rad], and the first time a wheel lifted off [s].
     #[allow(clippy::too_many_arguments, reason = "the tally's channels, one argument each")]
     pub(super) fn of_channels(
         peak_lat_accel: f64,
@@ -307,8 +307,10 @@ impl Tally {
         lat_accel: f64,
         speed: f64,
         steer: f64,
+        lift_time: Option<f64>,
     ) -> Tally {
         Tally {
+            lift_time,
             peak_lat_accel,
             peak_yaw_rate,
             distance,
