@@ -547,6 +547,76 @@ fn batch_cpu(c: &mut Criterion<ThreadCpuTime>) {
         }
     }
     group.finish();
+
+    batch_bits_and_rate(
+        c,
+        "batch_std_1024_cpu",
+        vdyn::models::std_drift::SingleTrackDrift::new(&v).expect("std"),
+        1024,
+        &engines,
+    );
+    batch_bits_and_rate(
+        c,
+        "batch_mb_256_cpu",
+        vdyn::models::mb::MultiBody::new(&v).expect("mb"),
+        256,
+        &engines,
+    );
+}
+
+/// `n` vehicles of `model` at 10–30 m/s stepped by `Batch` with RK4 at 1 ms, 10 substeps a
+/// call, one thread, on each engine, after checking that the lanes give the scalar engine's
+/// bits (the models with CommonRoad's tire, `std` and `mb`).
+fn batch_bits_and_rate<M>(
+    c: &mut Criterion<ThreadCpuTime>,
+    group_name: &str,
+    model: M,
+    n: usize,
+    engines: &[(&str, vdyn::lane_engine::Engine)],
+) where
+    M: vdyn::batch::StateDomain<Input = [f64; 2]> + Clone,
+    M::State: AsRef<[f64]>,
+{
+    use vdyn::batch::{Batch, Stepping};
+    use vdyn::lane_engine::Engine;
+    let substeps = 10;
+    let how = Stepping { method: FixedStep::Rk4, substeps, threads: 1 };
+    let x0: Vec<f64> = (0..n)
+        .flat_map(|i| {
+            let speed = 10.0 + 20.0 * i as f64 / (n - 1) as f64;
+            model.init(&[0.0, 0.0, 0.0, speed, 0.0, 0.0, 0.0]).expect("init").as_ref().to_vec()
+        })
+        .collect();
+    let u: Vec<f64> = (0..n).flat_map(|i| [0.05 * ((i % 5) as f64 - 2.0), 0.5]).collect();
+    let states = |engine: Engine| {
+        let mut b = Batch::new(model.clone(), n).expect("batch");
+        b.set_engine(engine);
+        b.reset(&x0, None).expect("reset");
+        b.step(&u, 0.01, &how).expect("step");
+        let mut out = vec![0.0; x0.len()];
+        b.write_states(&mut out).expect("states");
+        out
+    };
+    let reference = states(Engine::Scalar);
+    for &(name, engine) in engines {
+        let same = states(engine).iter().zip(&reference).all(|(a, b)| a.to_bits() == b.to_bits());
+        assert!(same, "{group_name}, {name}: other bits than the scalar engine's");
+    }
+    let mut group = c.benchmark_group(group_name);
+    group.sample_size(20);
+    group.throughput(Throughput::Elements((n * substeps) as u64));
+    for (name, engine) in engines {
+        let mut batch = Batch::new(model.clone(), n).expect("batch");
+        batch.set_engine(*engine);
+        group.bench_function(*name, |b| {
+            b.iter(|| {
+                batch.reset(&x0, None).expect("reset");
+                batch.step(black_box(&u), 0.01, &how).expect("step");
+                batch.done().len()
+            })
+        });
+    }
+    group.finish();
 }
 
 /// The CPU time of every thread of the process [ns]: the sum of the first fields of
@@ -638,8 +708,14 @@ fn sweep_overhead(c: &mut Criterion<ProcessCpuTime>) {
             });
         }
     }
-    // `mb`: 40 runs of 2 s, recording every step and every 100th, on each engine.
-    for every in [1, 100] {
+    // `std` (100 runs) and `mb` (40 runs) of 2 s, recording every step and every 100th, on
+    // each engine.
+    for (kind, name, runs, every) in [
+        (vdyn::models::ModelKind::Std, "std_100", 100, 1),
+        (vdyn::models::ModelKind::Std, "std_100", 100, 100),
+        (vdyn::models::ModelKind::Mb, "mb_40", 40, 1),
+        (vdyn::models::ModelKind::Mb, "mb_40", 40, 100),
+    ] {
         let spec = RunSpec {
             solver: SolverSettings {
                 method: Method::Rk4,
@@ -652,16 +728,15 @@ fn sweep_overhead(c: &mut Criterion<ProcessCpuTime>) {
             control: Control::Raw(INPUT.to_vec()),
             footprint: None,
         };
-        let prepared =
-            Prepared { kind: vdyn::models::ModelKind::Mb, initial: Initial::Core(CORE), spec: spec.clone() };
+        let prepared = Prepared { kind, initial: Initial::Core(CORE), spec: spec.clone() };
         let vary = [VarySpec::parse("init.v=10..30").expect("vary")];
         let units = vdyn::UnitContext::default();
-        let sweep = Sweep::new(v.clone(), prepared, &vary, Sampling::Grid, 40, 1, &units).expect("sweep");
+        let sweep = Sweep::new(v.clone(), prepared, &vary, Sampling::Grid, runs, 1, &units).expect("sweep");
         let mut engines = vec![Engine::Scalar];
         engines.extend(Level::ALL.into_iter().filter(|l| l.available()).map(Engine::Lanes));
         for engine in engines {
             let options = SweepOptions { engine, ..SweepOptions::default() };
-            group.bench_function(format!("mb_40_runs_of_2s_sweep_every_{every}_{}", engine.name()), |b| {
+            group.bench_function(format!("{name}_runs_of_2s_sweep_every_{every}_{}", engine.name()), |b| {
                 b.iter(|| pool.install(|| vdyn::sweep::run(&sweep, &options, &())).members.len())
             });
         }

@@ -309,7 +309,7 @@ fn sweep_at(simd: &str, args: &[&str]) -> String {
 }
 
 #[test]
-fn st_and_mb_members_on_the_lane_engine_agree_with_the_scalar_engine_and_a_bad_level_is_named() {
+fn st_std_and_mb_members_on_the_lane_engine_agree_with_the_scalar_engine_and_a_bad_level_is_named() {
     // 12 members: a full group of eight and a short one, through braking and the low-speed band.
     let mut args = vec!["--model", "st", "--vehicle", "bmw-320i", "--init", "0,0,0,20,0,0,0"];
     args.extend(["--input", "0.05,-4", "--duration", "3", "--vary", "init.v=1..30", "--runs", "12"]);
@@ -329,10 +329,14 @@ fn st_and_mb_members_on_the_lane_engine_agree_with_the_scalar_engine_and_a_bad_l
         }
     }
     // `mb` with CommonRoad's tire: the lane engine's summary is the scalar engine's, byte for
-    // byte, across the dynamic speeds and the low-speed band (9 members: a group and one more).
+    // byte (the dynamic equations are the scalar model's bits, the low-speed lanes its own), across the dynamic speeds and the low-speed band (9 members: a group and one more).
     let mut mb = vec!["--model", "mb", "--vehicle", "bmw-320i", "--init", "0,0,0,20,0,0,0"];
     mb.extend(["--input", "0.1,-3", "--duration", "0.5", "--vary", "init.v=2..30", "--runs", "9"]);
     assert_eq!(sweep_at("baseline", &mb), sweep_at("off", &mb));
+    // `std` likewise, through its hand-over band (2–6 m/s) and above.
+    let mut std = vec!["--model", "std", "--vehicle", "bmw-320i", "--init", "0,0,0,20,0,0,0"];
+    std.extend(["--input", "0.1,-3", "--duration", "1", "--vary", "init.v=1..30", "--runs", "11"]);
+    assert_eq!(sweep_at("baseline", &std), sweep_at("off", &std));
     let out = vdyn().env("VDYN_SIMD", "sse9").args([&["sweep"], &args[..]].concat()).output().unwrap();
     assert_eq!(out.status.code(), Some(1), "{out:?}");
     let err = String::from_utf8_lossy(&out.stderr);

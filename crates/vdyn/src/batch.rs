@@ -167,7 +167,19 @@ impl StateDomain for SingleTrack {
     }
 }
 
-impl<T: crate::tire::TireModel> StateDomain for SingleTrackDrift<T> {}
+/// `std` with CommonRoad's PAC2002 tire, which has a lane form (vdyn's low-speed treatment).
+impl StateDomain for SingleTrackDrift {
+    fn step_lanes(rows: LaneRows<'_, Self>) -> bool {
+        lane_engine::step_rows::<lane_engine::StdLanes, 9, 2>(rows)
+    }
+
+    fn lanes_supported(models: &[Self]) -> bool {
+        lane_engine::supported::<lane_engine::StdLanes, 9, 2>(models)
+    }
+}
+
+/// `std` with the vehicle's own tires, on the scalar engine.
+impl StateDomain for SingleTrackDrift<AnyTire> {}
 impl<T: crate::tire::TireModel> StateDomain for SingleTrackNonlinear<T> {}
 impl StateDomain for RigidBody6 {}
 
@@ -597,7 +609,7 @@ impl AnyBatch {
             AnyModel::Ks(m) => AnyBatch::Ks(Batch::new(*m, n)?),
             AnyModel::Kst(m) => AnyBatch::Kst(Batch::new(*m, n)?),
             AnyModel::St(m) => AnyBatch::St(Batch::new(*m, n)?),
-            AnyModel::Std(m) => AnyBatch::Std(Batch::new((**m).clone(), n)?),
+            AnyModel::Std(m) => AnyBatch::Std(Batch::new(**m, n)?),
             AnyModel::StdTires(m) => AnyBatch::StdTires(Batch::new((**m).clone(), n)?),
             AnyModel::Stn(m) => AnyBatch::Stn(Batch::new((**m).clone(), n)?),
             AnyModel::StnTires(m) => AnyBatch::StnTires(Batch::new((**m).clone(), n)?),

@@ -32,8 +32,9 @@
 //! two engines agree bit for bit; elsewhere the platform's `libm` and the lane kernels differ by
 //! at most 2 ulp per call, and the tests bound the difference of whole steps by
 //! 10⁻¹² · max(‖x‖∞, 1), the state's largest component setting its scale). Models in [`crate::models::Arithmetic::Parity`] stay
-//! on the scalar engine, as do the models without a lane form (`pm`, `std`, `stn`, `rigid6`),
-//! `mb` with tires other than CommonRoad's PAC2002, and DOPRI5.
+//! on the scalar engine, as do the models without a lane form (`pm`, `stn`, `rigid6`), `mb`
+//! and `std` with tires other than CommonRoad's PAC2002, `std` in CommonRoad's low-speed
+//! formulation, and DOPRI5.
 //!
 //! # Dispatch
 //!
@@ -69,12 +70,14 @@
 //! [`V`], the domain as a mask) and override [`crate::batch::StateDomain::step_lanes`] for the
 //! scalar model with a call of [`step_rows`]; `Batch` then uses it.
 
+mod drift;
 mod ks;
 mod mb;
 mod record;
 mod st;
 mod vector;
 
+pub use drift::{StdLanes, StdParams};
 pub use ks::{KsLanes, KstLanes};
 pub use mb::{MbLanes, MbParams};
 pub use record::{Channels, GroupJob, GroupRun, GroupTally, LaneRecord};

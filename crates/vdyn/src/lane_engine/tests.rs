@@ -251,6 +251,49 @@ proptest! {
 }
 
 proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    /// `std`: random states in every speed regime (the hand-over band and below go to the
+    /// scalar model lane by lane), wheels slipping or locked, saturating inputs, a mass per
+    /// vehicle and for some groups a tire per vehicle; every lane the scalar engine's bits.
+    #[test]
+    fn lanes_std_is_the_scalar_engine_bit_for_bit(
+        rows in prop::collection::vec(mb_row(), 1..20),
+        (_, gear, grade) in options(),
+        tire_per_vehicle in any::<bool>(),
+        h in prop::sample::select(vec![1e-3, 5e-3]),
+        substeps in 1usize..4,
+        method in method(),
+    ) {
+        use crate::models::{VehicleModel, std_drift::SingleTrackDrift};
+        let options = crate::models::ModelOptions { gear, grade, ..Default::default() };
+        let mut base = SingleTrackDrift::new(&bmw()).unwrap();
+        base.configure(&options);
+        let models: Vec<SingleTrackDrift> = rows
+            .iter()
+            .map(|r| {
+                let mut m = SingleTrackDrift { mass: base.mass * r.4, yaw_inertia: base.yaw_inertia * r.4, ..base };
+                if tire_per_vehicle {
+                    m.tire_rear.coefficients.p_dy1 *= r.4.sqrt();
+                }
+                m
+            })
+            .collect();
+        let x0: Vec<[f64; 9]> = rows
+            .iter()
+            .zip(&models)
+            .map(|(r, m)| {
+                let mut x = m.init(&r.0).unwrap();
+                (x[7], x[8]) = (x[7] * r.1[3], x[8] * (2.0 - r.1[3]));
+                x
+            })
+            .collect();
+        let u: Vec<[f64; 2]> = rows.iter().map(|r| r.3).collect();
+        check_rows::<StdLanes, 9, 2>(&models, &x0, &u, h, substeps, method, true)?;
+    }
+}
+
+proptest! {
     #![proptest_config(ProptestConfig::with_cases(128))]
 
     /// `st`: random states in every speed regime, saturating inputs, a mass per vehicle, both

@@ -116,7 +116,7 @@ pub enum DriftVariant {
 /// default (the presets), any [`TireModel`] otherwise ([`SingleTrackDrift::with_tires`]). One
 /// tire stands for each axle, evaluated at the axle's load, CommonRoad's slip s as κ = −s, the
 /// axle's slip angle and zero camber.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SingleTrackDrift<T: TireModel = CommonRoadPac2002> {
     /// Which CommonRoad version to evaluate.
     pub variant: DriftVariant,
@@ -773,7 +773,7 @@ mod tests {
         for low_speed in [LowSpeed::Physical, LowSpeed::CommonRoad] {
             let mut fast = bmw();
             fast.configure(&ModelOptions::default().with_low_speed(low_speed));
-            let parity = fast.clone().with_arithmetic(Arithmetic::Parity);
+            let parity = fast.with_arithmetic(Arithmetic::Parity);
             assert_eq!((fast.arithmetic(), parity.arithmetic()), (Arithmetic::Fast, Arithmetic::Parity));
             let mut x = fast.init(&[0.0, 0.0, 0.0, 25.0, 0.0, 0.0, 0.0]).unwrap();
             let u = [0.2, -4.0];

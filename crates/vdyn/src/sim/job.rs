@@ -102,8 +102,8 @@ pub fn run_kind_keeping(
 
 /// [`run_kind_keeping`] with [`Rows::Last`] of each of `members` (a vehicle, initial state and
 /// run each, or the error of making them), in order, on the lane engine at `level` where the
-/// model has a lane form with its summary's channels (`st`, `ks`, and `mb` with CommonRoad's
-/// tire) and the run qualifies ([`crate::sim::simulate_lanes`]), else on the scalar engine. The members of a call should share a model kind's code paths (a sweep's do);
+/// model has a lane form with its summary's channels (`st`, `ks`, and `std` and `mb` with
+/// CommonRoad's tire) and the run qualifies ([`crate::sim::simulate_lanes`]), else on the scalar engine. The members of a call should share a model kind's code paths (a sweep's do);
 /// each member's result is the same whatever the others are.
 ///
 /// # Errors
@@ -115,7 +115,8 @@ pub fn run_kind_lanes<V: std::borrow::Borrow<Vehicle>>(
     gravity: f64,
     level: crate::lane_engine::Level,
 ) -> Vec<Result<Recorded, JobError>> {
-    use crate::lane_engine::{KsLanes, MbLanes, StLanes};
+    use crate::lane_engine::{KsLanes, MbLanes, StLanes, StdLanes};
+    use crate::models::std_drift::SingleTrackDrift;
     use crate::models::{WithTires, ks::KinematicSingleTrack, mb::MultiBody, st::SingleTrack};
     match kind {
         ModelKind::St => {
@@ -129,6 +130,18 @@ pub fn run_kind_lanes<V: std::borrow::Borrow<Vehicle>>(
             level,
         ),
         // A vehicle with its own `[tires]` runs on the scalar engine.
+        ModelKind::Std => lanes_of::<StdLanes, V, 9, 2>(
+            kind,
+            members,
+            |v| {
+                Ok(match SingleTrackDrift::build(v)? {
+                    WithTires::CommonRoad(model) => Some(model),
+                    WithTires::Custom(_) => None,
+                })
+            },
+            gravity,
+            level,
+        ),
         ModelKind::Mb => lanes_of::<MbLanes, V, 29, 2>(
             kind,
             members,
