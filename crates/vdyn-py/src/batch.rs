@@ -22,10 +22,10 @@ use vdyn::units::Dimension;
 /// `"parity"`; `commonroad=True` for all of CommonRoad's behaviour (parity arithmetic and its
 /// low-speed switches); `threads` (None: all cores when n is large, 1: the calling thread).
 ///
-/// `st`, `ks`, `kst` and `mb` (with CommonRoad's tire) in the fast arithmetic step eight vehicles
-/// at a time on the library's lane engine, with the CPU's widest vector instructions; the environment variable `VDYN_SIMD`
-/// (`avx512`, `avx2`, `baseline`, or `off` for one vehicle at a time) picks the level, read
-/// when the batch is made.
+/// `st`, `ks`, `kst`, and `std` and `mb` with CommonRoad's tire, in the fast arithmetic step eight
+/// vehicles at a time on the library's lane engine, with the CPU's widest vector instructions;
+/// the environment variable `VDYN_SIMD` (`avx512`, `avx2`, `baseline`, or `off` for one vehicle
+/// at a time) picks the level, read when the batch is made.
 ///
 /// A vehicle whose state becomes non-finite or leaves the model's domain (a jack-knifed trailer
 /// in `kst`, roll or pitch beyond 90° in `mb`) is frozen at its last good state and flagged in

@@ -18,8 +18,8 @@
 //!   parameters, e.g. a mass per environment for domain randomisation).
 //! - Large batches are stepped on several threads (rayon); every vehicle's result is the same
 //!   whatever the thread count, since vehicles do not interact.
-//! - `st`, `ks`, `kst` and `mb` (CommonRoad's tire) in the fast arithmetic are stepped by the
-//!   lane engine
+//! - `st`, `ks`, `kst`, and `std` and `mb` with CommonRoad's tire, in the fast arithmetic are
+//!   stepped by the lane engine
 //!   ([`crate::lane_engine`]: eight vehicles at a time with the CPU's vector instructions,
 //!   within 10⁻¹² of the state's largest component of the scalar engine, the same bits at every
 //!   dispatch level, lane position and thread count); the other models, and the parity

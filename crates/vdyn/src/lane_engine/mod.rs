@@ -29,9 +29,11 @@
 //! models evaluate the same expressions in the same order of operations as the scalar models'
 //! [`crate::models::Arithmetic::Fast`] arithmetic, with [`crate::lanes`]' sine, cosine and
 //! arctangent (the scalar `st` uses the same `sin_cos` kernel, so above its low-speed band the
-//! two engines agree bit for bit; elsewhere the platform's `libm` and the lane kernels differ by
-//! at most 2 ulp per call, and the tests bound the difference of whole steps by
-//! 10⁻¹² · max(‖x‖∞, 1), the state's largest component setting its scale). Models in [`crate::models::Arithmetic::Parity`] stay
+//! two engines agree bit for bit; the scalar `std` and `mb` use the same kernels throughout, and
+//! their lane forms hand the low-speed lanes to the scalar model, so they agree bit for bit
+//! everywhere; elsewhere the platform's `libm` and the lane kernels differ by at most 2 ulp per
+//! call, and the tests bound the difference of whole steps by 10⁻¹² · max(‖x‖∞, 1), the state's
+//! largest component setting its scale). Models in [`crate::models::Arithmetic::Parity`] stay
 //! on the scalar engine, as do the models without a lane form (`pm`, `stn`, `rigid6`), `mb`
 //! and `std` with tires other than CommonRoad's PAC2002, `std` in CommonRoad's low-speed
 //! formulation, and DOPRI5.

@@ -3,8 +3,8 @@
 //!
 //! A run goes on the lane engine when it is the plain fixed-step loop under constant inputs:
 //! RK4 or Euler, raw inputs (`Control::Raw`), no stop events, a model with a lane form and its
-//! summary's channels ([`LaneRecord`]: `st`, `ks`, and `mb` with CommonRoad's tire, whose
-//! wheel-lift warning is tallied lane by lane too) without a hitch, a step within the stability
+//! summary's channels ([`LaneRecord`]: `st`, `ks`, and `std` and `mb` with CommonRoad's tire,
+//! `mb`'s wheel-lift warning tallied lane by lane too) without a hitch, a step within the stability
 //! limit at the initial state, finite numbers, and the checks of [`simulate`] passed. Every other run, and every run whose state or recorded outputs become
 //! non-finite on the lane engine, runs on the scalar engine, which is the reference (and whose
 //! errors, partial rows and warnings are the ones a user sees).
