@@ -309,25 +309,38 @@ fn sweep_at(simd: &str, args: &[&str]) -> String {
 }
 
 #[test]
-fn st_std_and_mb_members_on_the_lane_engine_agree_with_the_scalar_engine_and_a_bad_level_is_named() {
+fn st_kst_std_and_mb_members_on_the_lane_engine_agree_with_the_scalar_engine_and_a_bad_level_is_named() {
     // 12 members: a full group of eight and a short one, through braking and the low-speed band.
     let mut args = vec!["--model", "st", "--vehicle", "bmw-320i", "--init", "0,0,0,20,0,0,0"];
     args.extend(["--input", "0.05,-4", "--duration", "3", "--vary", "init.v=1..30", "--runs", "12"]);
-    let scalar = sweep_at("off", &args);
-    let lanes = sweep_at("baseline", &args);
-    assert_eq!(sweep_at("auto", &args).lines().count(), 13);
-    let header: Vec<&str> = scalar.lines().next().unwrap().split(',').collect();
-    assert_eq!(lanes.lines().next().unwrap().split(',').collect::<Vec<_>>(), header);
-    for (a, b) in scalar.lines().zip(lanes.lines()).skip(1) {
-        for ((name, x), y) in header.iter().zip(a.split(',')).zip(b.split(',')) {
-            match (x.parse::<f64>(), y.parse::<f64>()) {
-                (Ok(x), Ok(y)) => {
-                    assert!((x - y).abs() <= 1e-12 * x.abs().max(1.0), "{name}: {x} against {y}")
+    let agree = |args: &[&str]| {
+        let scalar = sweep_at("off", args);
+        let lanes = sweep_at("baseline", args);
+        let header: Vec<&str> = scalar.lines().next().unwrap().split(',').collect();
+        assert_eq!(lanes.lines().next().unwrap().split(',').collect::<Vec<_>>(), header);
+        for (a, b) in scalar.lines().zip(lanes.lines()).skip(1) {
+            for ((name, x), y) in header.iter().zip(a.split(',')).zip(b.split(',')) {
+                match (x.parse::<f64>(), y.parse::<f64>()) {
+                    (Ok(x), Ok(y)) => {
+                        assert!((x - y).abs() <= 1e-12 * x.abs().max(1.0), "{name}: {x} against {y}")
+                    }
+                    _ => assert_eq!(x, y, "{name}"),
                 }
-                _ => assert_eq!(x, y, "{name}"),
             }
         }
-    }
+        scalar
+    };
+    agree(&args);
+    assert_eq!(sweep_at("auto", &args).lines().count(), 13);
+    // `kst` forward and reversing, the fastest reversing member into a jack-knife (its hitch
+    // angle stops at 90°).
+    let mut kst = vec!["--model", "kst", "--vehicle", "semi-trailer-truck", "--init", "0,0,0,-5,0,0,0"];
+    kst.extend(["--input", "0.05,0", "--duration", "4", "--vary", "init.v=-6..6", "--runs", "9"]);
+    let csv = agree(&kst);
+    let column = csv.lines().next().unwrap().split(',').position(|c| c == "final.hitch_angle").unwrap();
+    let hitch: Vec<f64> =
+        csv.lines().skip(1).map(|l| l.split(',').nth(column).unwrap().parse().unwrap()).collect();
+    assert!(hitch.iter().any(|a| a.abs() >= std::f64::consts::FRAC_PI_2), "{hitch:?}");
     // `mb` with CommonRoad's tire: the lane engine's summary is the scalar engine's, byte for
     // byte (the dynamic equations are the scalar model's bits, the low-speed lanes its own), across the dynamic speeds and the low-speed band (9 members: a group and one more).
     let mut mb = vec!["--model", "mb", "--vehicle", "bmw-320i", "--init", "0,0,0,20,0,0,0"];

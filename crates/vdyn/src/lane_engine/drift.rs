@@ -226,6 +226,7 @@ impl super::LaneRecord<9, 2> for StdLanes {
             speed: v,
             steer: x[2],
             lifted: Mask::none(),
+            hitch_angle: V::splat(f64::NAN),
         }
     }
 }

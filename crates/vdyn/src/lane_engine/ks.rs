@@ -32,7 +32,7 @@ pub struct KinematicParams {
     wheelbase: V,
     /// Trailer wheelbase l_wbt [m] (`kst`; 1 for `ks`, unused).
     trailer_wheelbase: V,
-    /// CG to rear axle b [m] (`ks`'s outputs; 0 for `kst`, unused).
+    /// CG to rear axle b [m] (the outputs).
     cg_to_rear: V,
     /// CommonRoad's low speed (true) or the physical demand, shared by the group.
     commonroad: bool,
@@ -106,12 +106,28 @@ impl LaneModel<5, 2> for KsLanes {
 }
 
 impl super::LaneRecord<5, 2> for KsLanes {
-    /// `ks`'s outputs (`rear_axle_outputs`): the CG b ahead of the rear axle along ψ, its speed
-    /// v / cos β with β = atan(b tan δ / L), ψ̇ = f₄ and a_y = b ψ̈ + v ψ̇ with
-    /// ψ̈ = (v̇ tan δ + v δ̇ / cos² δ) / L.
+    /// `ks`'s outputs (`rear_axle_outputs`).
     #[inline(always)]
     fn channels(p: &KinematicParams, x: &[V; 5], f: &[V; 5]) -> super::Channels {
-        let (b, l) = (p.cg_to_rear, p.wheelbase);
+        p.rear_axle_channels(x, f, V::splat(f64::NAN))
+    }
+}
+
+impl super::LaneRecord<6, 2> for KstLanes {
+    /// `kst`'s outputs: the truck's as `ks`'s, and the hitch angle α (the jack-knife warning's).
+    #[inline(always)]
+    fn channels(p: &KinematicParams, x: &[V; 6], f: &[V; 6]) -> super::Channels {
+        p.rear_axle_channels(x, f, x[5])
+    }
+}
+
+impl KinematicParams {
+    /// The outputs of a kinematic single track about its rear axle (`rear_axle_outputs`): the CG
+    /// b ahead of the rear axle along ψ, its speed v / cos β with β = atan(b tan δ / L), ψ̇ = f₄
+    /// and a_y = b ψ̈ + v ψ̇ with ψ̈ = (v̇ tan δ + v δ̇ / cos² δ) / L; and the hitch angle given.
+    #[inline(always)]
+    fn rear_axle_channels(&self, x: &[V], f: &[V], hitch_angle: V) -> super::Channels {
+        let (b, l) = (self.cg_to_rear, self.wheelbase);
         let (sd, cd) = x[2].sin_cos();
         let tan = sd / cd;
         let beta = (tan * b / l).atan();
@@ -127,6 +143,7 @@ impl super::LaneRecord<5, 2> for KsLanes {
             speed: x[3] / cos_beta,
             steer: x[2],
             lifted: super::Mask::none(),
+            hitch_angle,
         }
     }
 }
@@ -145,7 +162,7 @@ impl LaneModel<6, 2> for KstLanes {
             m.map(|m| &m.limits),
             m.map(|m| m.gear),
             m.map(|m| m.grade),
-            [V(m.map(|m| m.wheelbase)), V(m.map(|m| m.trailer_wheelbase)), V::splat(0.0)],
+            [V(m.map(|m| m.wheelbase)), V(m.map(|m| m.trailer_wheelbase)), V(m.map(|m| m.cg_to_rear))],
             m[0].low_speed,
         )
     }

@@ -411,6 +411,7 @@ impl super::LaneRecord<29, 2> for MbLanes {
             speed: x[3].map(f64::signum) * (x[3] * x[3] + x[10] * x[10]).sqrt(),
             steer: x[2],
             lifted,
+            hitch_angle: V::splat(f64::NAN),
         }
     }
 }

@@ -47,6 +47,8 @@ pub struct Channels {
     /// The lanes with a wheel lifted off (a normal load ≤ 0); none for a model without wheel
     /// loads.
     pub lifted: Mask,
+    /// The hitch angle [rad]; NaN for a model without a trailer.
+    pub hitch_angle: V,
 }
 
 impl Channels {
@@ -72,6 +74,11 @@ pub struct GroupTally {
     pub last_time: f64,
     /// The first recorded time with a wheel lifted off [s]; NaN in a lane without one.
     pub lift_time: V,
+    /// The first recorded time with |hitch angle| ≥ 90° (a jack-knifed trailer) [s]; NaN in a
+    /// lane without one.
+    pub jackknife_time: V,
+    /// The hitch angle at that time [rad].
+    pub jackknife_angle: V,
 }
 
 impl GroupTally {
@@ -85,6 +92,8 @@ impl GroupTally {
             last: c,
             last_time: t,
             lift_time: select(c.lifted, V::splat(t), V::splat(f64::NAN)),
+            jackknife_time: select(jackknifed(&c), V::splat(t), V::splat(f64::NAN)),
+            jackknife_angle: c.hitch_angle,
         }
     }
 
@@ -99,7 +108,17 @@ impl GroupTally {
         self.last_time = t;
         let none_yet = !self.lift_time.equal(self.lift_time);
         self.lift_time = select(c.lifted & none_yet, V::splat(t), self.lift_time);
+        let first = jackknifed(&c) & !self.jackknife_time.equal(self.jackknife_time);
+        self.jackknife_time = select(first, V::splat(t), self.jackknife_time);
+        self.jackknife_angle = select(first, c.hitch_angle, self.jackknife_angle);
     }
+}
+
+/// The lanes whose trailer has jack-knifed: |hitch angle| ≥ 90° (never for a NaN angle, the
+/// models without a trailer).
+#[inline(always)]
+fn jackknifed(c: &Channels) -> Mask {
+    c.hitch_angle.abs().ge(V::splat(std::f64::consts::FRAC_PI_2))
 }
 
 /// `f64::max` of finite lanes (a faulted lane's value is not used).
@@ -215,6 +234,7 @@ mod tests {
             speed: V::splat(1.0),
             steer: V::splat(0.0),
             lifted: if x >= 3.0 { Mask::all() } else { Mask::none() },
+            hitch_angle: V::splat(if x >= 7.0 { -2.0 } else { f64::NAN }),
         };
         let mut t = GroupTally::first(0.0, c(0.0, 1.0));
         t.add(0.5, c(3.0, -4.0));
@@ -225,5 +245,7 @@ mod tests {
         assert_eq!((t.last_time, t.last.lat_accel), (1.0, V::splat(2.0)));
         // The first row with a wheel lifted off sets the lift time; a later one keeps it.
         assert_eq!(t.lift_time, V::splat(0.5));
+        // A jack-knife: the time and angle of the first row past 90°.
+        assert_eq!((t.jackknife_time, t.jackknife_angle), (V::splat(1.0), V::splat(-2.0)));
     }
 }

@@ -375,6 +375,7 @@ impl super::LaneRecord<7, 2> for StLanes {
             speed: v,
             steer: x[2],
             lifted: super::Mask::none(),
+            hitch_angle: V::splat(f64::NAN),
         }
     }
 }

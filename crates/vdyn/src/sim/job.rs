@@ -102,9 +102,10 @@ pub fn run_kind_keeping(
 
 /// [`run_kind_keeping`] with [`Rows::Last`] of each of `members` (a vehicle, initial state and
 /// run each, or the error of making them), in order, on the lane engine at `level` where the
-/// model has a lane form with its summary's channels (`st`, `ks`, and `std` and `mb` with
-/// CommonRoad's tire) and the run qualifies ([`crate::sim::simulate_lanes`]), else on the scalar engine. The members of a call should share a model kind's code paths (a sweep's do);
-/// each member's result is the same whatever the others are.
+/// model has a lane form with its summary's channels (`st`, `ks`, `kst`, and `std` and `mb` with
+/// CommonRoad's tire) and the run qualifies ([`crate::sim::simulate_lanes`]), else on the scalar
+/// engine. The members of a call should share a model kind's code paths (a sweep's do); each
+/// member's result is the same whatever the others are.
 ///
 /// # Errors
 ///
@@ -115,13 +116,21 @@ pub fn run_kind_lanes<V: std::borrow::Borrow<Vehicle>>(
     gravity: f64,
     level: crate::lane_engine::Level,
 ) -> Vec<Result<Recorded, JobError>> {
-    use crate::lane_engine::{KsLanes, MbLanes, StLanes, StdLanes};
+    use crate::lane_engine::{KsLanes, KstLanes, MbLanes, StLanes, StdLanes};
+    use crate::models::kst::KinematicSingleTrackTrailer;
     use crate::models::std_drift::SingleTrackDrift;
     use crate::models::{WithTires, ks::KinematicSingleTrack, mb::MultiBody, st::SingleTrack};
     match kind {
         ModelKind::St => {
             lanes_of::<StLanes, V, 7, 2>(kind, members, |v| SingleTrack::new(v).map(Some), gravity, level)
         }
+        ModelKind::Kst => lanes_of::<KstLanes, V, 6, 2>(
+            kind,
+            members,
+            |v| KinematicSingleTrackTrailer::new(v).map(Some),
+            gravity,
+            level,
+        ),
         ModelKind::Ks => lanes_of::<KsLanes, V, 5, 2>(
             kind,
             members,

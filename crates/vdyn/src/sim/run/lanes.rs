@@ -3,9 +3,10 @@
 //!
 //! A run goes on the lane engine when it is the plain fixed-step loop under constant inputs:
 //! RK4 or Euler, raw inputs (`Control::Raw`), no stop events, a model with a lane form and its
-//! summary's channels ([`LaneRecord`]: `st`, `ks`, and `std` and `mb` with CommonRoad's tire,
-//! `mb`'s wheel-lift warning tallied lane by lane too) without a hitch, a step within the stability
-//! limit at the initial state, finite numbers, and the checks of [`simulate`] passed. Every other run, and every run whose state or recorded outputs become
+//! summary's channels ([`LaneRecord`]: `st`, `ks`, `kst`, and `std` and `mb` with CommonRoad's
+//! tire; `kst`'s jack-knife and `mb`'s wheel-lift warnings are tallied lane by lane too), a step
+//! within the stability limit at the initial state, finite numbers, and the checks of
+//! [`simulate`] passed. Every other run, and every run whose state or recorded outputs become
 //! non-finite on the lane engine, runs on the scalar engine, which is the reference (and whose
 //! errors, partial rows and warnings are the ones a user sees).
 //!
@@ -132,6 +133,7 @@ where
                 t.last.speed.0[k],
                 t.last.steer.0[k],
                 Some(t.lift_time.0[k]).filter(|t| !t.is_nan()),
+                Some((t.jackknife_time.0[k], t.jackknife_angle.0[k])).filter(|(t, _)| !t.is_nan()),
             );
             let summary =
                 tally.summary(&r.model, None, r.spec.solver.method, StopReason::Duration, run.steps, gravity);
@@ -177,9 +179,6 @@ where
     }
     let u: [f64; NU] = std::array::from_fn(|j| raw.get(j).copied().unwrap_or(f64::NAN));
     if u.iter().chain(&r.x0).any(|v| !v.is_finite()) {
-        return None;
-    }
-    if r.model.outputs(&r.x0, &u).hitch_angle.is_some() {
         return None;
     }
     if crate::sim::stability::fixed_step_stability(&r.model, &r.x0, &u, method, s.step).is_some() {
@@ -351,6 +350,64 @@ mod tests {
                 let got = got.as_ref().unwrap();
                 assert_eq!(format!("{:?}", got.summary), format!("{:?}", want.summary), "{level}");
                 assert!(got.rows[0].iter().zip(&want.rows[0]).all(|(a, b)| a.to_bits() == b.to_bits()));
+            }
+        }
+    }
+
+    /// `kst` on the lane engine: the truck-trailer's runs agree with the scalar engine's, and a
+    /// trailer that jack-knifes (past 90° of hitch angle) gives the same warning at the same
+    /// recorded time with its angle within 1e-12.
+    #[test]
+    fn kst_lane_runs_and_their_jackknife_warnings_agree_with_the_scalar_engine() {
+        use crate::lane_engine::KstLanes;
+        use crate::models::kst::KinematicSingleTrackTrailer;
+        use crate::sim::Warning;
+        let kst = KinematicSingleTrackTrailer::new(&Vehicle::preset("semi-trailer-truck").unwrap()).unwrap();
+        // (speed, hitch angle, steering rate): forward, and reversing into a jack-knife.
+        let cases =
+            [(10.0, 0.0, 0.02), (20.0, 0.3, -0.05), (-5.0, 1.3, 0.0), (-3.0, 0.2, 0.05), (0.3, 1.6, 0.0)];
+        let runs: Vec<LaneRun<KinematicSingleTrackTrailer, 6>> = cases
+            .iter()
+            .enumerate()
+            .map(|(k, &(v, hitch, rate))| {
+                let method = if k % 2 == 0 { Method::Rk4 } else { Method::Euler };
+                let x0 = [0.0, 0.0, 0.05, v, 0.2, hitch];
+                LaneRun { model: kst, x0, spec: spec(method, 1 + k % 3, 2.0005, [rate, 0.0]) }
+            })
+            .collect();
+        assert!(runs.iter().all(|r| lane_ready::<KinematicSingleTrackTrailer, 6, 2>(r).is_some()));
+        // The lanes carry the jack-knifing run to its end (it is not handed back as faulted).
+        let r = &runs[2];
+        let job = GroupJob {
+            params: &<KstLanes as crate::lane_engine::LaneModel<6, 2>>::params([&r.model; W]),
+            x0: r.x0.map(V::splat),
+            u: [V::splat(0.0); 2],
+            grid: FixedGrid::new(0.0, r.spec.duration, r.spec.solver.step),
+            method: FixedStep::Rk4,
+            record_every: 1,
+        };
+        let run = crate::lane_engine::run_group::<KstLanes, 6, 2>(job, levels()[0]);
+        assert!(!run.faulted.any() && run.tally.jackknife_time.0[0] > 0.0, "{:?}", run.tally.jackknife_time);
+        let jackknife = |r: &Recorded| {
+            r.summary.warnings.iter().find_map(|w| match w {
+                Warning::Jackknife { angle, time } => Some((*time, *angle)),
+                _ => None,
+            })
+        };
+        for level in levels() {
+            let lanes = simulate_lanes::<KstLanes, 6, 2>(&runs, level, 9.81);
+            for (k, (r, got)) in runs.iter().zip(&lanes).enumerate() {
+                let want = simulate_keeping(&r.model, r.x0, &r.spec, 9.81, Rows::Last).unwrap();
+                let got = got.as_ref().unwrap();
+                let (a, b) = (jackknife(got), jackknife(&want));
+                assert_eq!(b.is_some(), k == 2 || k == 4, "case {k}: {b:?}");
+                assert_eq!(a.map(|j| j.0), b.map(|j| j.0), "case {k}");
+                if let (Some(a), Some(b)) = (a, b) {
+                    assert!((a.1 - b.1).abs() <= 1e-12, "case {k}: {} against {}", a.1, b.1);
+                }
+                let mut got = got.clone();
+                got.summary.warnings = want.summary.warnings.clone();
+                assert_close(&got, &want);
             }
         }
     }

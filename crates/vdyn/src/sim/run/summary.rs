@@ -292,10 +292,11 @@ impl Tally {
         Tally { path: reference.map(|_| PathErrors::default()), ..Tally::default() }
     }
 
-    /// The tally of a run without a reference path or hitch whose rows were tallied elsewhere
-    /// (the lane engine, [`crate::lane_engine::GroupTally`]): the peaks [m/s², rad/s], the
-    /// distance [m], the last row's time [s], CG [m], yaw rate [rad/s], lateral acceleration
-    /// [m/s²], speed [m/s] and road-wheel angle [rad], and the first time a wheel lifted off [s].
+    /// The tally of a run without a reference path whose rows were tallied elsewhere (the lane
+    /// engine, [`crate::lane_engine::GroupTally`]): the peaks [m/s², rad/s], the distance [m],
+    /// the last row's time [s], CG [m], yaw rate [rad/s], lateral acceleration [m/s²], speed
+    /// [m/s] and road-wheel angle [rad], the first time a wheel lifted off [s], and the first
+    /// jack-knife's time [s] and hitch angle [rad].
     #[allow(clippy::too_many_arguments, reason = "the tally's channels, one argument each")]
     pub(super) fn of_channels(
         peak_lat_accel: f64,
@@ -308,9 +309,11 @@ impl Tally {
         speed: f64,
         steer: f64,
         lift_time: Option<f64>,
+        jackknife: Option<(f64, f64)>,
     ) -> Tally {
         Tally {
             lift_time,
+            jackknife,
             peak_lat_accel,
             peak_yaw_rate,
             distance,
