@@ -168,3 +168,24 @@ def test_bad_construction_is_a_clear_error():
     assert b.state_names == ["x", "y", "steer", "v", "yaw", "yaw_rate", "slip"] and len(b) == 2
     with pytest.raises(vdyn.InputError, match=r"x0: expected an array of shape \(2, 7\)"):
         b.reset(np.zeros((3, 7)))
+
+
+@pytest.mark.parametrize("model", ["std", "mb"])
+def test_std_and_mb_on_the_lane_engine_are_the_one_at_a_time_engines_bits(model, monkeypatch):
+    # 19 vehicles (two full groups of eight and a short one) from 0 to 30 m/s: the dynamic
+    # equations in lanes and, below the hand-over band, the scalar model lane by lane.
+    n = 19
+    speeds = np.linspace(0.0, 30.0, n)
+    x0 = np.array([vdyn.initial_state(model, [0, 0, 0.02, s, 0, 0, 0], "bmw-320i") for s in speeds])
+    u = np.column_stack([np.linspace(-0.3, 0.3, n), np.linspace(-4.0, 3.0, n)])
+    results = {}
+    for simd in ("off", "baseline", "auto"):
+        monkeypatch.setenv("VDYN_SIMD", simd)
+        b = vdyn.Batch(model, "bmw-320i", n)
+        b.reset(x0)
+        for _ in range(5):
+            x = b.step(u, 0.01, substeps=10)
+        results[simd] = x.view(np.uint64).copy()
+    assert np.array_equal(results["off"], results["baseline"])
+    assert np.array_equal(results["off"], results["auto"])
+    assert not np.array_equal(x, np.array(x0))
