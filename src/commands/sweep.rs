@@ -37,11 +37,11 @@ forms the full grid (runs^k rows, the first variation varying slowest). `uniform
 standard deviation (HI−LO)/4. A run's values depend only on the seed and its index, so the output is
 byte-identical whatever --threads is, and shards merge into exactly the unsharded output.
 
-Engine: `st`, `ks`, `kst`, `std` and `mb` runs under constant inputs (--input, RK4 or Euler, no
-stop events) go eight at a time in the CPU's vector registers, within 1e-12 of running them one at
-a time (`std` and `mb` with CommonRoad's tire: the same bits); the environment variable
-VDYN_SIMD=avx512|avx2|baseline forces a level and VDYN_SIMD=off runs every member one at a time
-(the reference). --keep-runs runs them one at a time too.
+Engine: `st`, `ks`, `kst`, `std` and `mb` runs with RK4 or Euler, constant inputs (--input) or
+open-loop maneuvers, and no stop events go eight at a time in the CPU's vector registers, within
+1e-12 of running them one at a time (`std` and `mb` with CommonRoad's tire: the same bits); the
+environment variable VDYN_SIMD=avx512|avx2|baseline forces a level and VDYN_SIMD=off runs every
+member one at a time (the reference). --keep-runs runs them one at a time too.
 
 Sharding: --shard K/N runs the runs whose index i has i mod N = K−1 (1 ≤ K ≤ N); run the N shards
 anywhere (a Slurm job array, a Kubernetes indexed Job, GNU parallel) and join them with

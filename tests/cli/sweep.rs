@@ -3,7 +3,7 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used, reason = "tests fail loudly on broken fixtures")]
 
-use crate::util::{fails_with, json, scratch, text, vdyn};
+use crate::util::{fails_with, json, repo, scratch, text, vdyn};
 
 /// `vdyn sweep args…` must fail with a one-line message naming every needle.
 fn fails(args: &[&str], needles: &[&str]) {
@@ -332,6 +332,21 @@ fn st_kst_std_and_mb_members_on_the_lane_engine_agree_with_the_scalar_engine_and
     };
     agree(&args);
     assert_eq!(sweep_at("auto", &args).lines().count(), 13);
+    // The shipped ISO 7401 step steer (an open-loop maneuver) with a fixed step.
+    let scenario = repo().join("examples/scenarios/step-steer.toml").to_string_lossy().into_owned();
+    let step_steer = [
+        "--scenario",
+        &scenario,
+        "--integrator",
+        "rk4",
+        "--step",
+        "2ms",
+        "--vary",
+        "init.v=60km/h..120km/h",
+        "--runs",
+        "9",
+    ];
+    agree(&step_steer);
     // `kst` forward and reversing, the fastest reversing member into a jack-knife (its hitch
     // angle stops at 90°).
     let mut kst = vec!["--model", "kst", "--vehicle", "semi-trailer-truck", "--init", "0,0,0,-5,0,0,0"];

@@ -82,7 +82,7 @@ mod vector;
 pub use drift::{StdLanes, StdParams};
 pub use ks::{KsLanes, KstLanes};
 pub use mb::{MbLanes, MbParams};
-pub use record::{Channels, GroupJob, GroupRun, GroupTally, LaneRecord};
+pub use record::{Channels, GroupInputs, GroupJob, GroupRun, GroupTally, LaneRecord, LaneSignals};
 pub use st::StLanes;
 pub use vector::{Mask, V, finite, select};
 
@@ -413,8 +413,8 @@ pub fn step_rows<L: LaneModel<NX, NU>, const NX: usize, const NU: usize>(
     true
 }
 
-/// Runs a group of [`W`] vehicles under constant inputs at `level`, recording the summary's
-/// channels lane by lane (see [`LaneRecord`] and the `record` module's docs).
+/// Runs a group of [`W`] vehicles under its inputs ([`GroupInputs`]) at `level`, recording the
+/// summary's channels lane by lane (see [`LaneRecord`] and the `record` module's docs).
 pub fn run_group<L: LaneRecord<NX, NU>, const NX: usize, const NU: usize>(
     job: GroupJob<'_, L::Params, NX, NU>,
     level: Level,

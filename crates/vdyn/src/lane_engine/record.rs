@@ -1,24 +1,28 @@
-//! Whole runs of a group under constant inputs, with the run summary's channels tallied lane by
-//! lane: what a sweep member on the lane engine needs from the integration.
+//! Whole runs of a group under constant inputs or open-loop signals, with the run summary's
+//! channels tallied lane by lane: what a sweep member on the lane engine needs from the
+//! integration.
 //!
 //! A run here is the plain fixed-step loop of [`crate::sim::simulate`] (no stop events, no
-//! course): the grid's steps of h, the last shortened to land on the end time, a state recorded
+//! driver): the grid's steps of h, the last shortened to land on the end time, a state recorded
 //! after every `record_every`-th step and after the last, plus the initial state. At each
 //! recorded state the model's outputs are evaluated from the state and its derivative, as the
 //! scalar models' `outputs` do, and tallied as [`crate::sim`]'s summary tallies them: the largest
 //! |lateral acceleration| and |yaw rate|, the distance as the sum of the straight segments
 //! between recorded CG positions, and the last row's values.
 //!
-//! Under constant inputs the derivative at a recorded state is also the first RK4 stage (or the
-//! Euler slope) of the next step, so it is evaluated once for both: recording every step costs
-//! the outputs' arithmetic alone.
+//! The inputs are constant, or open-loop signals evaluated at each stage's time and state as the
+//! scalar engine evaluates them ([`GroupInputs`]). Either way the derivative at a recorded state
+//! is also the first RK4 stage (or the Euler slope) of the next step, so it is evaluated once for
+//! both: recording every step costs the outputs' arithmetic alone.
 //!
 //! A lane whose state, or one of whose recorded channels, becomes non-finite is *faulted*: its
 //! numbers are not used, and the caller runs that vehicle again on the scalar engine, whose
 //! fault handling (the partial rows, the error naming the state) is the reference.
 
-use super::{LaneModel, Mask, V, add_scaled, components, finite, select};
+use super::{LaneModel, Mask, V, W, add_scaled, components, finite, select};
 use crate::integrate::{FixedGrid, FixedStep};
+use crate::sim::Signal;
+use crate::sim::run::STEER_TRACKING_GAIN;
 
 /// A model whose runs can be recorded lane-wise: the summary's channels from a group's state
 /// and derivative.
@@ -141,15 +145,76 @@ pub struct GroupRun<const NX: usize> {
     pub faulted: Mask,
 }
 
-/// What a group's run is: parameters, initial state, constant inputs, the grid and the method.
+/// The open-loop signals of one lane ([`crate::sim::Control::OpenLoop`]): the road-wheel angle
+/// (`None` holds the steering still) and the longitudinal acceleration (`None` is zero).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct LaneSignals<'a> {
+    /// Road-wheel angle δ_ref(t) [rad].
+    pub steer: Option<&'a Signal>,
+    /// Longitudinal acceleration a(t) [m/s²].
+    pub accel: Option<&'a Signal>,
+}
+
+/// The inputs of a group's run.
+#[derive(Debug, Clone, Copy)]
+pub enum GroupInputs<'a, const NU: usize> {
+    /// Constant raw inputs, lane by lane.
+    Constant([V; NU]),
+    /// Open-loop signals, lane by lane, mapped onto the inputs [steering rate, acceleration] of
+    /// the CommonRoad family as [`crate::sim`] maps them: v_δ = δ̇_ref + k_δ (δ_ref − δ) with the
+    /// steering angle δ the third state and k_δ = [`STEER_TRACKING_GAIN`], and a = a(t); at each
+    /// stage of the method, from its time and state.
+    OpenLoop(&'a [LaneSignals<'a>; W]),
+}
+
+impl<const NU: usize> GroupInputs<'_, NU> {
+    /// The inputs at time `t` [s] and state `x`.
+    #[inline(always)]
+    fn at<const NX: usize>(&self, t: f64, x: &[V; NX]) -> [V; NU] {
+        match self {
+            GroupInputs::Constant(u) => *u,
+            GroupInputs::OpenLoop(signals) => open_loop(signals, t, x),
+        }
+    }
+}
+
+/// [`GroupInputs::OpenLoop`]'s inputs at `t` and `x`, lane by lane with the signals' own scalar
+/// evaluation (the operations of the scalar engine's): out of line, once per shape.
+#[inline(never)]
+fn open_loop<const NX: usize, const NU: usize>(
+    signals: &[LaneSignals<'_>; W],
+    t: f64,
+    x: &[V; NX],
+) -> [V; NU] {
+    let mut u = [V::splat(0.0); NU];
+    let steer = x.get(2).copied().unwrap_or(V::splat(0.0));
+    for (k, s) in signals.iter().enumerate() {
+        let rate = match s.steer {
+            Some(signal) => {
+                let (reference, reference_rate) = signal.eval(t);
+                reference_rate + STEER_TRACKING_GAIN * (reference - steer.0[k])
+            }
+            None => 0.0,
+        };
+        let accel = s.accel.map_or(0.0, |a| a.value(t));
+        for (j, value) in [rate, accel].into_iter().enumerate() {
+            if let Some(input) = u.get_mut(j) {
+                input.0[k] = value;
+            }
+        }
+    }
+    u
+}
+
+/// What a group's run is: parameters, initial state, inputs, the grid and the method.
 #[derive(Debug, Clone, Copy)]
 pub struct GroupJob<'a, P, const NX: usize, const NU: usize> {
     /// The group's parameters.
     pub params: &'a P,
     /// The initial state.
     pub x0: [V; NX],
-    /// The constant inputs.
-    pub u: [V; NU],
+    /// The inputs.
+    pub inputs: GroupInputs<'a, NU>,
     /// The time grid.
     pub grid: FixedGrid,
     /// The method.
@@ -158,21 +223,23 @@ pub struct GroupJob<'a, P, const NX: usize, const NU: usize> {
     pub record_every: usize,
 }
 
-/// One RK4 step from `k1` = f(y) already evaluated (the order of operations of
-/// [`super::rk4_group`]).
+/// One RK4 step from (t, y) with `k1` = f(t, y) already evaluated (the order of operations of
+/// [`super::rk4_group`], the stage times of [`crate::integrate::rk4_step`]).
 #[inline(always)]
 fn rk4_from<P, const NX: usize, const NU: usize>(
     f: impl Fn(&P, &[V; NX], &[V; NU]) -> [V; NX],
     p: &P,
+    t: f64,
     y: &[V; NX],
     k1: &[V; NX],
-    u: &[V; NU],
+    inputs: &GroupInputs<'_, NU>,
     h: f64,
 ) -> [V; NX] {
     let half = 0.5 * h;
-    let k2 = f(p, &add_scaled(y, half, k1), u);
-    let k3 = f(p, &add_scaled(y, half, &k2), u);
-    let k4 = f(p, &add_scaled(y, h, &k3), u);
+    let stage = |t: f64, y: [V; NX]| f(p, &y, &inputs.at(t, &y));
+    let k2 = stage(t + 0.5 * h, add_scaled(y, half, k1));
+    let k3 = stage(t + 0.5 * h, add_scaled(y, half, &k2));
+    let k4 = stage(t + h, add_scaled(y, h, &k3));
     let sixth = h / 6.0;
     components(|j, l| y[j].0[l] + sixth * (k1[j].0[l] + 2.0 * k2[j].0[l] + 2.0 * k3[j].0[l] + k4[j].0[l]))
 }
@@ -183,9 +250,9 @@ pub(super) fn run<L: LaneRecord<NX, NU>, const NX: usize, const NU: usize>(
     job: GroupJob<'_, L::Params, NX, NU>,
     f: impl Fn(&L::Params, &[V; NX], &[V; NU]) -> [V; NX] + Copy,
 ) -> GroupRun<NX> {
-    let GroupJob { params: p, x0, u, grid, method, record_every } = job;
+    let GroupJob { params: p, x0, inputs, grid, method, record_every } = job;
     let mut x = x0;
-    let mut slope = f(p, &x, &u);
+    let mut slope = f(p, &x, &inputs.at(grid.t0, &x));
     let first = L::channels(p, &x, &slope);
     let mut tally = GroupTally::first(grid.t0, first);
     let mut ok = finite(&x) & first.finite();
@@ -199,16 +266,16 @@ pub(super) fn run<L: LaneRecord<NX, NU>, const NX: usize, const NU: usize>(
         let t1 = grid.end_of(i);
         // Every step is exactly h but the last, which lands on the end time (`FixedGrid::run`).
         let h = if i + 1 == grid.n { t1 - t } else { grid.h };
-        let k1 = if have_slope { slope } else { f(p, &x, &u) };
+        let k1 = if have_slope { slope } else { f(p, &x, &inputs.at(t, &x)) };
         let next = match method {
-            FixedStep::Rk4 => rk4_from(f, p, &x, &k1, &u, h),
+            FixedStep::Rk4 => rk4_from(f, p, t, &x, &k1, &inputs, h),
             FixedStep::Euler => add_scaled(&x, h, &k1),
         };
         ok = ok & finite(&next);
         countdown -= 1;
         have_slope = countdown == 0 || i + 1 == grid.n;
         if have_slope {
-            slope = f(p, &next, &u);
+            slope = f(p, &next, &inputs.at(t1, &next));
             let c = L::channels(p, &next, &slope);
             ok = ok & c.finite();
             tally.add(t1, c);

@@ -1,8 +1,9 @@
 //! Runs on the lane engine: many runs of one model, [`W`] at a time, each with the result
 //! [`simulate_keeping`] gives it with [`Rows::Last`] (the summary and the last row).
 //!
-//! A run goes on the lane engine when it is the plain fixed-step loop under constant inputs:
-//! RK4 or Euler, raw inputs (`Control::Raw`), no stop events, a model with a lane form and its
+//! A run goes on the lane engine when it is the plain fixed-step loop:
+//! RK4 or Euler, raw inputs (`Control::Raw`) or open-loop signals (`Control::OpenLoop`, onto a
+//! model's steering rate and acceleration), no stop events, a model with a lane form and its
 //! summary's channels ([`LaneRecord`]: `st`, `ks`, `kst`, and `std` and `mb` with CommonRoad's
 //! tire; `kst`'s jack-knife and `mb`'s wheel-lift warnings are tallied lane by lane too), a step
 //! within the stability limit at the initial state, finite numbers, and the checks of
@@ -16,10 +17,11 @@
 //! other runs of the group, on the thread or on the shard, because each lane is computed alone
 //! and a run's engine depends on the run alone.
 
+use super::control::{Inputs, Role};
 use super::{Recorded, Rows, RunSpec, SimError, StopReason, simulate_keeping};
 use super::{checked_roles, columns, recording::Layout, row_at, summary::Tally};
 use crate::integrate::{FixedGrid, FixedStep};
-use crate::lane_engine::{GroupJob, LaneRecord, Level, V, W};
+use crate::lane_engine::{GroupInputs, GroupJob, LaneRecord, LaneSignals, Level, V, W};
 use crate::sim::Control;
 use crate::sim::loads::WheelLoads;
 
@@ -103,10 +105,16 @@ where
         let params = L::params(std::array::from_fn(|k| &runs[lane(k).0].model));
         let x0 = std::array::from_fn(|j| V(std::array::from_fn(|k| runs[lane(k).0].x0[j])));
         let u = std::array::from_fn(|j| V(std::array::from_fn(|k| lane(k).1[j])));
+        let signals: [LaneSignals<'_>; W] = std::array::from_fn(|k| match &runs[lane(k).0].spec.control {
+            Control::OpenLoop { steer, accel } => {
+                LaneSignals { steer: steer.as_ref(), accel: accel.as_ref() }
+            }
+            _ => LaneSignals::default(),
+        });
         let job = GroupJob {
             params: &params,
             x0,
-            u,
+            inputs: if key.open_loop { GroupInputs::OpenLoop(&signals) } else { GroupInputs::Constant(u) },
             grid: FixedGrid::new(0.0, key.duration, key.step),
             method: key.method,
             record_every: key.record_every,
@@ -138,6 +146,10 @@ where
             let summary =
                 tally.summary(&r.model, None, r.spec.solver.method, StopReason::Duration, run.steps, gravity);
             let x: [f64; NX] = std::array::from_fn(|j| run.x[j].0[k]);
+            let u = match checked_roles(&r.model, &r.spec) {
+                Ok(roles) if key.open_loop => scalar_inputs(r, roles, t.last_time, &x),
+                _ => u,
+            };
             let row = row_at(&r.model, t.last_time, &x, &u, layout);
             out[i] = Some(Ok(Recorded {
                 columns: names.clone(),
@@ -154,13 +166,14 @@ where
 /// A run of a group: its index among the runs and its constant inputs.
 type Member<const NU: usize> = (usize, [f64; NU]);
 
-/// What a group shares: the grid and the method.
+/// What a group shares: the grid, the method, and whether its inputs are open-loop signals.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Key {
     duration: f64,
     step: f64,
     record_every: usize,
     method: FixedStep,
+    open_loop: bool,
 }
 
 /// The group key and the constant inputs of a run that can go on the lane engine (the module
@@ -169,22 +182,50 @@ fn lane_ready<M, const NX: usize, const NU: usize>(r: &LaneRun<M, NX>) -> Option
 where
     M: WheelLoads<State = [f64; NX], Input = [f64; NU]>,
 {
-    checked_roles(&r.model, &r.spec).ok()?;
+    let roles = checked_roles(&r.model, &r.spec).ok()?;
     let s = r.spec.solver;
     let method = s.method.fixed()?;
-    let Control::Raw(raw) = &r.spec.control else { return None };
+    let open_loop = match &r.spec.control {
+        Control::Raw(_) => false,
+        // Signals onto the inputs [steering rate, acceleration] (`GroupInputs::OpenLoop`).
+        Control::OpenLoop { .. } => {
+            if NU != 2 || roles != [Role::SteerRate(0), Role::Accel(1)] {
+                return None;
+            }
+            true
+        }
+        Control::Held(_) | Control::Driver { .. } => return None,
+    };
     let stop = r.spec.stop;
     if stop.speed_zero || stop.wheel_lift || stop.cone_hit {
         return None;
     }
-    let u: [f64; NU] = std::array::from_fn(|j| raw.get(j).copied().unwrap_or(f64::NAN));
+    let u = scalar_inputs(r, roles, 0.0, &r.x0);
     if u.iter().chain(&r.x0).any(|v| !v.is_finite()) {
         return None;
     }
     if crate::sim::stability::fixed_step_stability(&r.model, &r.x0, &u, method, s.step).is_some() {
         return None;
     }
-    Some((Key { duration: r.spec.duration, step: s.step, record_every: s.record_every, method }, u))
+    Some((
+        Key { duration: r.spec.duration, step: s.step, record_every: s.record_every, method, open_loop },
+        u,
+    ))
+}
+
+/// The run's inputs at (t, x) as the scalar engine computes them.
+fn scalar_inputs<M, const NX: usize, const NU: usize>(
+    r: &LaneRun<M, NX>,
+    roles: Vec<Role>,
+    t: f64,
+    x: &[f64; NX],
+) -> [f64; NU]
+where
+    M: WheelLoads<State = [f64; NX], Input = [f64; NU]>,
+{
+    let inputs =
+        Inputs { control: &r.spec.control, roles, hint: std::cell::Cell::new(0), step: r.spec.solver.step };
+    inputs.at(&r.model, t, x)
 }
 
 #[cfg(test)]
@@ -331,7 +372,7 @@ mod tests {
         let job = GroupJob {
             params: &<MbLanes as crate::lane_engine::LaneModel<29, 2>>::params([&r.model; W]),
             x0: r.x0.map(V::splat),
-            u: [V::splat(raw[0]), V::splat(raw[1])],
+            inputs: GroupInputs::Constant([V::splat(raw[0]), V::splat(raw[1])]),
             grid: FixedGrid::new(0.0, r.spec.duration, r.spec.solver.step),
             method: FixedStep::Rk4,
             record_every: 1,
@@ -381,7 +422,7 @@ mod tests {
         let job = GroupJob {
             params: &<KstLanes as crate::lane_engine::LaneModel<6, 2>>::params([&r.model; W]),
             x0: r.x0.map(V::splat),
-            u: [V::splat(0.0); 2],
+            inputs: GroupInputs::Constant([V::splat(0.0); 2]),
             grid: FixedGrid::new(0.0, r.spec.duration, r.spec.solver.step),
             method: FixedStep::Rk4,
             record_every: 1,
@@ -408,6 +449,53 @@ mod tests {
                 let mut got = got.clone();
                 got.summary.warnings = want.summary.warnings.clone();
                 assert_close(&got, &want);
+            }
+        }
+    }
+
+    /// Open-loop signals (a step steer, a sine steer, a braking ramp; a different one in each
+    /// lane) on the lane engine: `st` within 1e-12 of the scalar engine, `mb` its bits.
+    #[test]
+    fn open_loop_lane_runs_agree_with_the_scalar_engine() {
+        use crate::lane_engine::MbLanes;
+        use crate::models::VehicleModel;
+        use crate::models::mb::MultiBody;
+        use crate::sim::Signal;
+        let signal = |k: usize| match k % 3 {
+            0 => Signal::Step { start: 0.1, amplitude: 0.01 * (k as f64 + 1.0), rise_time: 0.05 },
+            1 => Signal::Sine { amplitude: 0.02, frequency: 0.5 + 0.1 * k as f64, start: 0.0, cycles: None },
+            _ => Signal::Constant { value: 0.015 },
+        };
+        let control = |k: usize| Control::OpenLoop {
+            steer: (k % 4 != 3).then(|| signal(k)),
+            accel: k.is_multiple_of(2).then_some(Signal::Constant { value: -1.5 }),
+        };
+        let mut st_runs = runs();
+        for (k, r) in st_runs.iter_mut().enumerate() {
+            r.spec.control = control(k);
+        }
+        let mb = MultiBody::new(&Vehicle::preset("bmw-320i").unwrap()).unwrap();
+        let mb_runs: Vec<LaneRun<MultiBody, 29>> = (0..9)
+            .map(|k| {
+                let x0 = mb.init(&[0.0, 0.0, 0.0, 8.0 + 3.0 * k as f64, 0.0, 0.0, 0.0]).unwrap();
+                let mut s = spec(Method::Rk4, 1 + k % 2, 0.2505, [0.0, 0.0]);
+                s.control = control(k);
+                LaneRun { model: mb, x0, spec: s }
+            })
+            .collect();
+        assert!(st_runs.iter().all(|r| lane_ready::<SingleTrack, 7, 2>(r).is_some()));
+        assert!(mb_runs.iter().all(|r| lane_ready::<MultiBody, 29, 2>(r).is_some()));
+        for level in levels() {
+            let lanes = simulate_lanes::<StLanes, 7, 2>(&st_runs, level, 9.81);
+            for (r, got) in st_runs.iter().zip(&lanes) {
+                assert_close(got.as_ref().unwrap(), &scalar(r).unwrap());
+            }
+            let lanes = simulate_lanes::<MbLanes, 29, 2>(&mb_runs, level, 9.81);
+            for (r, got) in mb_runs.iter().zip(&lanes) {
+                let want = simulate_keeping(&r.model, r.x0, &r.spec, 9.81, Rows::Last).unwrap();
+                let got = got.as_ref().unwrap();
+                assert_eq!(format!("{:?}", got.summary), format!("{:?}", want.summary), "{level}");
+                assert!(got.rows[0].iter().zip(&want.rows[0]).all(|(a, b)| a.to_bits() == b.to_bits()));
             }
         }
     }
