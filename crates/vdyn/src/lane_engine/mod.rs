@@ -426,38 +426,17 @@ pub fn run_group<L: LaneRecord<NX, NU>, const NX: usize, const NU: usize>(
     }
 }
 
-/// [`run_group`] at the v4 level (AVX-512), or the baseline copy where the CPU lacks it.
-#[multiversion::multiversion(
-    targets("x86_64+avx+avx2+avx512bw+avx512cd+avx512dq+avx512f+avx512vl+bmi1+bmi2+fma+lzcnt+movbe+popcnt"),
-    dispatcher = "direct"
-)]
-fn runs_v4<L: LaneRecord<NX, NU>, const NX: usize, const NU: usize>(
-    job: GroupJob<'_, L::Params, NX, NU>,
-) -> GroupRun<NX> {
-    multiversion::target::match_target! {
-        "x86_64+avx512f" => {
-            level_derivative!(derivative);
-            record::run::<L, NX, NU>(job, |p, x, u| derivative::<L, NX, NU>(p, x, u))
-        }
-        _ => runs_baseline::<L, NX, NU>(job),
-    }
+level_clone! {
+    /// [`run_group`] at the v4 level (AVX-512), or the baseline copy where the CPU lacks it.
+    fn runs_v4<LaneRecord>(job: GroupJob<'_, L::Params, NX, NU>) -> GroupRun<NX>;
+    "x86_64+avx+avx2+avx512bw+avx512cd+avx512dq+avx512f+avx512vl+bmi1+bmi2+fma+lzcnt+movbe+popcnt",
+    "x86_64+avx512f", record::run, runs_baseline
 }
 
-/// [`run_group`] at the v3 level (AVX2), or the baseline copy where the CPU lacks it.
-#[multiversion::multiversion(
-    targets("x86_64+avx+avx2+bmi1+bmi2+fma+lzcnt+movbe+popcnt"),
-    dispatcher = "direct"
-)]
-fn runs_v3<L: LaneRecord<NX, NU>, const NX: usize, const NU: usize>(
-    job: GroupJob<'_, L::Params, NX, NU>,
-) -> GroupRun<NX> {
-    multiversion::target::match_target! {
-        "x86_64+avx2" => {
-            level_derivative!(derivative);
-            record::run::<L, NX, NU>(job, |p, x, u| derivative::<L, NX, NU>(p, x, u))
-        }
-        _ => runs_baseline::<L, NX, NU>(job),
-    }
+level_clone! {
+    /// [`run_group`] at the v3 level (AVX2), or the baseline copy where the CPU lacks it.
+    fn runs_v3<LaneRecord>(job: GroupJob<'_, L::Params, NX, NU>) -> GroupRun<NX>;
+    "x86_64+avx+avx2+bmi1+bmi2+fma+lzcnt+movbe+popcnt", "x86_64+avx2", record::run, runs_baseline
 }
 
 /// [`run_group`] at the target's baseline.
@@ -490,39 +469,49 @@ struct Job<'a, M: StateDomain> {
     method: FixedStep,
 }
 
-/// The group loop at the v4 level (AVX-512), or the baseline copy where the CPU lacks it.
-///
-/// The model's right-hand side is one out-of-line copy per level (`level_derivative!`: a nested
-/// function that inherits the clone's target features), called by every stage of either method;
-/// inlined into each of RK4's four stages and Euler's one, it multiplied the optimiser's work.
-#[multiversion::multiversion(
-    targets("x86_64+avx+avx2+avx512bw+avx512cd+avx512dq+avx512f+avx512vl+bmi1+bmi2+fma+lzcnt+movbe+popcnt"),
-    dispatcher = "direct"
-)]
-fn groups_v4<L: LaneModel<NX, NU>, const NX: usize, const NU: usize>(job: Job<'_, L::Scalar>) {
-    multiversion::target::match_target! {
-        "x86_64+avx512f" => {
-            level_derivative!(derivative);
-            groups::<L, NX, NU>(job, |p, x, u| derivative::<L, NX, NU>(p, x, u))
-        }
-        _ => groups_baseline::<L, NX, NU>(job),
-    }
+level_clone! {
+    /// The group loop at the v4 level (AVX-512), or the baseline copy where the CPU lacks it.
+    ///
+    /// The model's right-hand side is one out-of-line copy per level (`level_derivative!`: a
+    /// nested function that inherits the clone's target features), called by every stage of
+    /// either method; inlined into each of RK4's four stages and Euler's one, it multiplied the
+    /// optimiser's work.
+    fn groups_v4<LaneModel>(job: Job<'_, L::Scalar>) -> ();
+    "x86_64+avx+avx2+avx512bw+avx512cd+avx512dq+avx512f+avx512vl+bmi1+bmi2+fma+lzcnt+movbe+popcnt",
+    "x86_64+avx512f", groups, groups_baseline
 }
 
-/// The group loop at the v3 level (AVX2), or the baseline copy where the CPU lacks it.
-#[multiversion::multiversion(
-    targets("x86_64+avx+avx2+bmi1+bmi2+fma+lzcnt+movbe+popcnt"),
-    dispatcher = "direct"
-)]
-fn groups_v3<L: LaneModel<NX, NU>, const NX: usize, const NU: usize>(job: Job<'_, L::Scalar>) {
-    multiversion::target::match_target! {
-        "x86_64+avx2" => {
-            level_derivative!(derivative);
-            groups::<L, NX, NU>(job, |p, x, u| derivative::<L, NX, NU>(p, x, u))
-        }
-        _ => groups_baseline::<L, NX, NU>(job),
-    }
+level_clone! {
+    /// The group loop at the v3 level (AVX2), or the baseline copy where the CPU lacks it.
+    fn groups_v3<LaneModel>(job: Job<'_, L::Scalar>) -> ();
+    "x86_64+avx+avx2+bmi1+bmi2+fma+lzcnt+movbe+popcnt", "x86_64+avx2", groups, groups_baseline
 }
+
+/// Declares `$name`, a loop over groups compiled by `multiversion` for one target (`$targets`,
+/// with the feature `$feature` that the clone tests for): `$run` with the model's right-hand
+/// side as one out-of-line function of that level's instructions (`level_derivative!`), or
+/// `$fallback` (the baseline copy) where the CPU lacks the level. The dispatchers of the group
+/// loop and of the recorded runs are these, one per level.
+macro_rules! level_clone {
+    (
+        $(#[$doc:meta])*
+        fn $name:ident<$bound:ident>($job:ident: $job_ty:ty) -> $ret:ty;
+        $targets:tt, $feature:tt, $($run:ident)::+, $fallback:ident
+    ) => {
+        $(#[$doc])*
+        #[multiversion::multiversion(targets($targets), dispatcher = "direct")]
+        fn $name<L: $bound<NX, NU>, const NX: usize, const NU: usize>($job: $job_ty) -> $ret {
+            multiversion::target::match_target! {
+                $feature => {
+                    level_derivative!(derivative);
+                    $($run)::+::<L, NX, NU>($job, |p, x, u| derivative::<L, NX, NU>(p, x, u))
+                }
+                _ => $fallback::<L, NX, NU>($job),
+            }
+        }
+    };
+}
+use level_clone;
 
 /// Declares `$name`, the model's right-hand side as one function compiled with the target
 /// features of the multiversioned function it sits in, and kept out of line.
