@@ -221,23 +221,12 @@ where
             Err(e) => out.push(Some(Err(e.into()))),
         }
     }
-    let mut done = simulate_lanes::<L, NX, NU>(&runs, level, gravity).into_iter();
-    out.into_iter()
-        .map(|o| match o {
-            Some(err) => err,
-            // `simulate_lanes` gives one result per run.
-            None => done.next().map_or_else(
-                || {
-                    Err(JobError::Sim(SimError::Invalid {
-                        name: "runs",
-                        value: 0.0,
-                        expected: "one result per run",
-                    }))
-                },
-                |r| r.map_err(JobError::from),
-            ),
-        })
-        .collect()
+    // The runs' results fill the members' empty places, in order (one result per run).
+    let done = simulate_lanes::<L, NX, NU>(&runs, level, gravity);
+    for (place, result) in out.iter_mut().filter(|o| o.is_none()).zip(done) {
+        *place = Some(result.map_err(JobError::from));
+    }
+    out.into_iter().flatten().collect()
 }
 
 /// The warnings about a run that depend on the vehicle and the model kind, in this order:
