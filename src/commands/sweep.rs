@@ -51,7 +51,10 @@ Summary CSV: run (the index), the varied values (SI), status (`ok` or the error)
 state (final.<state>, SI: the units of `vdyn models show MODEL`, angles and rates in rad, rad/s),
 then end_time_s, stop_reason, peak_lat_accel_mps2, peak_yaw_rate_radps,
 final_speed_mps, distance_m, cones_hit, max_path_error_m, rms_path_error_m, steps. A run that fails
-(a diverging state, an impossible parameter) keeps its row with the error as its status.
+(a diverging state, an impossible parameter) keeps its row with the error as its status. A run
+that finished with warnings (a wheel lift, a jack-knife, a lateral acceleration no tyre gives)
+keeps `ok`; stderr names those runs and their warnings, and --json lists them in each row's
+`warnings`.
 
 Exit status: 0 when every run finished; 3 when the sweep finished but some runs failed (their rows
 are written, with the error as the status, and stderr counts them); 1 for an error that stopped the
@@ -355,10 +358,19 @@ pub fn run(a: &SweepArgs, edge: &Edge) -> Result<()> {
             .iter()
             .map(|m| {
                 let (status, final_state) = match &m.outcome {
-                    Ok(run) => (run.note.clone().unwrap_or_else(|| "ok".to_string()), run.final_state.clone()),
+                    Ok(run) => {
+                        (run.note.clone().unwrap_or_else(|| "ok".to_string()), run.final_state.clone())
+                    }
                     Err(e) => (format!("error: {e}"), None),
                 };
-                serde_json::json!({ "run": m.index, "values": m.values, "status": status, "final_state": final_state })
+                let warnings = member_warnings(m);
+                serde_json::json!({
+                    "run": m.index,
+                    "values": m.values,
+                    "status": status,
+                    "final_state": final_state,
+                    "warnings": warnings,
+                })
             })
             .collect();
         crate::output::print_json(&serde_json::json!({
@@ -389,11 +401,36 @@ pub fn run(a: &SweepArgs, edge: &Edge) -> Result<()> {
             output.display()
         );
     }
+    // Physically doubtful results (a wheel lift, a jack-knife, an impossible lateral
+    // acceleration, an unstable step) are not in the summary's columns: say which runs have them.
+    let warned: Vec<(usize, Vec<String>)> =
+        result.members.iter().map(|m| (m.index, member_warnings(m))).filter(|(_, w)| !w.is_empty()).collect();
+    if !warned.is_empty() {
+        eprintln!(
+            "vdyn sweep: {} of {written} finished with warnings (`vdyn simulate` one to see its rows):",
+            vdyn::suggest::count(warned.len(), "run")
+        );
+        const SHOWN: usize = 5;
+        for (index, warnings) in warned.iter().take(SHOWN) {
+            eprintln!("  run {index}: {}", warnings.join("; "));
+        }
+        if warned.len() > SHOWN {
+            eprintln!("  and {} more", warned.len() - SHOWN);
+        }
+    }
     if failed > 0 {
         let output = if to_stdout { "the output".to_string() } else { format!("`{}`", output.display()) };
         return Err(SomeRunsFailed { failed, written, output }.into());
     }
     Ok(())
+}
+
+/// The warnings of a member that finished, in words (none for a failed one).
+fn member_warnings(m: &vdyn::sweep::MemberResult) -> Vec<String> {
+    match &m.outcome {
+        Ok(run) => run.summary.warnings.iter().map(ToString::to_string).collect(),
+        Err(_) => Vec::new(),
+    }
 }
 
 fn progress_bar(len: u64) -> indicatif::ProgressBar {

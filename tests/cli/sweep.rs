@@ -370,3 +370,18 @@ fn st_kst_std_and_mb_members_on_the_lane_engine_agree_with_the_scalar_engine_and
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("VDYN_SIMD=`sse9`") && err.contains("expected auto"), "{err}");
 }
+
+#[test]
+fn runs_with_warnings_are_named_on_stderr_and_in_the_json() {
+    // A truck reversing at 6 m/s jack-knifes within 4 s; driving forward it does not.
+    let args = ["sweep", "--model", "kst", "--vehicle", "semi-trailer-truck", "--init", "0,0,0,-6,0,0,0"];
+    let more = ["--input", "0.05,0", "--duration", "4", "--vary", "init.v=-6..6", "--runs", "3"];
+    let out = vdyn().args(args).args(more).output().unwrap();
+    assert!(out.status.success(), "{out:?}");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("1 run of 3 finished with warnings"), "{err}");
+    assert!(err.contains("run 0: the hitch angle reached") && err.contains("jackknifed"), "{err}");
+    let v = json(&[&args[..], &more[..], &["--json"]].concat());
+    let warnings: Vec<usize> = (0..3).map(|i| v["rows"][i]["warnings"].as_array().unwrap().len()).collect();
+    assert_eq!(warnings, [1, 0, 0], "{v}");
+}
