@@ -211,7 +211,9 @@ fn columns<'py>(py: Python<'py>, result: &SweepResult, states: usize) -> PyResul
 /// variations, `status`, `final.<state>`, `end_time_s`, `stop_reason`, `peak_lat_accel_mps2`,
 /// ...; `units` gives each column's SI unit), with `to_pandas()` and `to_csv()` (`vdyn sweep`'s
 /// summary CSV, byte for byte). A run that fails keeps its row with `error: ...` as its status
-/// and NaN elsewhere; `failed` counts them and a `vdyn.SweepWarning` says how many. The GIL is
+/// and NaN elsewhere; `failed` counts them and a `vdyn.SweepWarning` says how many. The runs that
+/// finished with warnings (a wheel lift, a jack-knife, a lateral acceleration no tyre gives) are
+/// in `warnings` (run index → the warnings in words), and a `vdyn.SweepWarning` says how many. The GIL is
 /// released while the sweep runs; Ctrl-C (KeyboardInterrupt) stops it: runs not started are
 /// skipped, and the exception propagates once the running ones finish.
 #[pyfunction]
@@ -306,6 +308,17 @@ pub fn sweep<'py>(
     info.set_item("planned", result.planned)?;
     info.set_item("total", result.total)?;
     info.set_item("failed", failed)?;
+    // The runs that finished with warnings (a wheel lift, a jack-knife, ...): index → texts.
+    let warned = PyDict::new(py);
+    for m in &result.members {
+        if let Ok(run) = &m.outcome
+            && !run.summary.warnings.is_empty()
+        {
+            let texts: Vec<String> = run.summary.warnings.iter().map(ToString::to_string).collect();
+            warned.set_item(m.index, texts)?;
+        }
+    }
+    info.set_item("warnings", warned)?;
     info.set_item("threads", threads)?;
     info.set_item("csv", result.to_csv())?;
     static MAKE: PyOnceLock<Py<PyAny>> = PyOnceLock::new();

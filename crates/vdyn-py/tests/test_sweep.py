@@ -180,3 +180,22 @@ def test_to_pandas_without_pandas_says_so_or_gives_the_columns():
     else:
         df = result.to_pandas()
         assert list(df.columns) == result.columns and list(df["final.x"]) == list(result["final.x"])
+
+
+def test_runs_with_warnings_are_listed_and_warned_about():
+    # A truck reversing at 6 m/s jack-knifes within 4 s; at rest or driving forward it does not.
+    plan = {
+        "scenario": {
+            "vehicle": "semi-trailer-truck",
+            "model": "kst",
+            "duration": "4 s",
+            "inputs": [0.05, 0.0],
+            "initial": {"v": "-6 m/s"},
+        },
+        "runs": 3,
+        "vary": ["init.v=-6..6"],
+    }
+    with pytest.warns(vdyn.SweepWarning, match=r"1 of 3 runs finished with warnings .* run 0: the hitch angle"):
+        result = vdyn.sweep(plan)
+    assert list(result.warnings) == [0] and "jackknifed" in result.warnings[0][0]
+    assert list(result["status"]) == ["ok"] * 3 and result.failed == 0

@@ -18,9 +18,10 @@ class SweepResult(dict):
     Attributes: ``columns`` (in CSV order), ``units`` (each column's SI unit; ``""`` for the
     index, text and counts, ``None`` for a vehicle parameter varied between bare numbers),
     ``planned`` (runs of this sweep), ``total`` (runs of the whole plan), ``failed`` (runs that
-    failed), ``threads``."""
+    failed), ``warnings`` (the runs that finished with warnings, such as a wheel lift or a
+    jack-knife: a dict of run index to the warnings in words), ``threads``."""
 
-    __slots__ = ("columns", "units", "planned", "total", "failed", "threads", "_csv")
+    __slots__ = ("columns", "units", "planned", "total", "failed", "warnings", "threads", "_csv")
 
     @property
     def runs(self):
@@ -62,12 +63,21 @@ def _make(data, info):
     result.planned = info["planned"]
     result.total = info["total"]
     result.failed = info["failed"]
+    result.warnings = dict(info["warnings"])
     result.threads = info["threads"]
     result._csv = info["csv"]
     if result.failed:
         warnings.warn(
             f"vdyn.sweep: {result.failed} of {result.runs} runs failed; their rows have "
             "`error: ...` as their status",
+            SweepWarning,
+            stacklevel=2,
+        )
+    if result.warnings:
+        first = min(result.warnings)
+        warnings.warn(
+            f"vdyn.sweep: {len(result.warnings)} of {result.runs} runs finished with warnings "
+            f"(result.warnings); run {first}: {'; '.join(result.warnings[first])}",
             SweepWarning,
             stacklevel=2,
         )
