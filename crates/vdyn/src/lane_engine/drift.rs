@@ -19,7 +19,7 @@
 use super::st::{Limits, Longitudinal, lanes};
 use super::{LaneModel, Mask, V, W, finite};
 use crate::models::std_drift::{DriftVariant, LOW_SPEED_BAND, SingleTrackDrift, WHEEL_STICK_TIME};
-use crate::models::{Arithmetic, LowSpeed, VehicleModel};
+use crate::models::{Arithmetic, LowSpeed};
 use crate::tire::pac2002::{Pac2002Lanes, forces_lanes};
 
 /// CommonRoad's minimum speed of the slip ratios' denominators, v_min = v_s/2 [m/s] (as the
@@ -134,21 +134,6 @@ impl StdParams {
             wheel(x[8], f_xr, 1.0 - tse, 1.0 - tsb),
         ]
     }
-
-    /// The lanes of `slow` from the scalar model, one vehicle at a time (the hand-over band and
-    /// below); compiled once, out of line.
-    #[inline(never)]
-    fn scalar_lanes(&self, slow: Mask, x: &[V; 9], u: &[V; 2], f: &mut [V; 9]) {
-        for (k, model) in self.models.iter().enumerate() {
-            if slow.lane(k) {
-                let xk = std::array::from_fn(|j| x[j].0[k]);
-                let fk = model.derivative(&xk, &[u[0].0[k], u[1].0[k]]);
-                for (out, value) in f.iter_mut().zip(fk) {
-                    out.0[k] = value;
-                }
-            }
-        }
-    }
 }
 
 impl LaneModel<9, 2> for StdLanes {
@@ -199,7 +184,7 @@ impl LaneModel<9, 2> for StdLanes {
         let mut f = p.dynamic(x, u);
         let slow = !dynamic;
         if slow.any() {
-            p.scalar_lanes(slow, x, u, &mut f);
+            super::scalar_lanes(&p.models, slow, x, u, &mut f);
         }
         f
     }

@@ -12,7 +12,7 @@
 //! (|v_x| < 0.1 m/s, [`LowSpeed::CommonRoad`]) or in vdyn's physical hand-over band
 //! (v_x < 6 m/s, [`LowSpeed::Physical`], where the rolling vehicle is blended in). A lane there
 //! (or with a NaN speed) gets the scalar model's derivative, computed for that lane alone
-//! (`MbParams::scalar_lanes`): a rare branch, evaluated only when some lane of the group is in
+//! (`lane_engine::scalar_lanes`): a rare branch, evaluated only when some lane of the group is in
 //! it, as the engine's other rare branches are.
 //!
 //! Sources: Althoff & Würsching, "CommonRoad: Vehicle Models", 2020, Sec. 7 (the multibody
@@ -23,7 +23,7 @@ use super::{LaneModel, Mask, V, W, finite, select};
 use crate::models::longitudinal::Grade;
 use crate::models::mb::MultiBody;
 use crate::models::std_drift::{LOW_SPEED_BAND, WHEEL_STICK_TIME};
-use crate::models::{Arithmetic, LowSpeed, VehicleModel};
+use crate::models::{Arithmetic, LowSpeed};
 use crate::tire::pac2002::{Pac2002Lanes, forces_lanes};
 use std::f64::consts::FRAC_PI_2;
 
@@ -332,21 +332,6 @@ impl MbParams {
         f[28] = dot_delta_y_r;
         f
     }
-
-    /// The lanes of `slow` from the scalar model, one vehicle at a time (the low-speed
-    /// branches); compiled once, out of line, as the engine's other rare branches.
-    #[inline(never)]
-    fn scalar_lanes(&self, slow: Mask, x: &[V; 29], u: &[V; 2], f: &mut [V; 29]) {
-        for (k, model) in self.models.iter().enumerate() {
-            if slow.lane(k) {
-                let xk = std::array::from_fn(|j| x[j].0[k]);
-                let fk = model.derivative(&xk, &[u[0].0[k], u[1].0[k]]);
-                for (out, value) in f.iter_mut().zip(fk) {
-                    out.0[k] = value;
-                }
-            }
-        }
-    }
 }
 
 impl LaneModel<29, 2> for MbLanes {
@@ -374,7 +359,7 @@ impl LaneModel<29, 2> for MbLanes {
         let mut f = p.dynamic(x, u);
         let slow = !dynamic;
         if slow.any() {
-            p.scalar_lanes(slow, x, u, &mut f);
+            super::scalar_lanes(&p.models, slow, x, u, &mut f);
         }
         f
     }

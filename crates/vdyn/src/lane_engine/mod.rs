@@ -115,6 +115,30 @@ pub trait LaneModel<const NX: usize, const NU: usize> {
     fn in_domain(p: &Self::Params, x: &[V; NX]) -> Mask;
 }
 
+/// The lanes of `slow` of a right-hand side `f` from each lane's scalar model, one vehicle at a
+/// time: the rare branches of `std` and `mb` (their low-speed bands), which those lane forms
+/// hand to the scalar models. Compiled once, out of line, as the engine's other rare branches.
+#[inline(never)]
+fn scalar_lanes<M, const NX: usize, const NU: usize>(
+    models: &[M; W],
+    slow: Mask,
+    x: &[V; NX],
+    u: &[V; NU],
+    f: &mut [V; NX],
+) where
+    M: crate::models::VehicleModel<State = [f64; NX], Input = [f64; NU]>,
+{
+    for (k, model) in models.iter().enumerate() {
+        if slow.lane(k) {
+            let xk = std::array::from_fn(|j| x[j].0[k]);
+            let uk = std::array::from_fn(|j| u[j].0[k]);
+            for (out, value) in f.iter_mut().zip(model.derivative(&xk, &uk)) {
+                out.0[k] = value;
+            }
+        }
+    }
+}
+
 /// A dispatch level: the instruction set the group loop is compiled for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Level {
