@@ -17,7 +17,7 @@
 //! and the module docs of [`crate::models::std_drift`] for vdyn's low-speed band.
 
 use super::st::{Limits, Longitudinal, lanes};
-use super::{LaneModel, Mask, V, W, finite};
+use super::{LaneModel, Mask, V, W, finite, flat, part};
 use crate::models::std_drift::{DriftVariant, LOW_SPEED_BAND, SingleTrackDrift, WHEEL_STICK_TIME};
 use crate::models::{Arithmetic, LowSpeed};
 use crate::tire::pac2002::{Pac2002Lanes, forces_lanes};
@@ -56,18 +56,6 @@ pub struct StdParams {
     /// How many tires each axle's tire stands for, front and rear.
     tires_front: V,
     tires_rear: V,
-}
-
-/// `N` lane vectors as one array, vector by vector.
-#[inline(always)]
-fn flat<const K: usize, const N: usize>(v: [V; K]) -> [f64; N] {
-    std::array::from_fn(|i| v[i / W].0[i % W])
-}
-
-/// Vector `j` of an array of vectors laid out by [`flat`].
-#[inline(always)]
-fn part<const N: usize>(y: &[f64; N], j: usize) -> V {
-    V(std::array::from_fn(|k| y[j * W + k]))
 }
 
 impl StdParams {

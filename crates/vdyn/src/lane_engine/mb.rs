@@ -19,7 +19,7 @@
 //! model), and the module docs of [`crate::models::mb`] for vdyn's low-speed band.
 
 use super::st::{Limits, Longitudinal, lanes};
-use super::{LaneModel, Mask, V, W, finite, select};
+use super::{LaneModel, Mask, V, W, finite, flat, part, select};
 use crate::models::longitudinal::Grade;
 use crate::models::mb::MultiBody;
 use crate::models::std_drift::{LOW_SPEED_BAND, WHEEL_STICK_TIME};
@@ -104,42 +104,12 @@ fn slip_ratio(r_w: V, omega: V, u_w: V) -> V {
     select(u_w.equal(zero), zero, 1.0 - r_w * omega / u_w)
 }
 
-/// The arctangents of five lane vectors in one call of the kernel.
-#[inline(always)]
-fn atan5(x: [V; 5]) -> [V; 5] {
-    let flat: [f64; 5 * W] = std::array::from_fn(|i| x[i / W].0[i % W]);
-    let y = crate::lanes::atan(flat);
-    std::array::from_fn(|j| V(std::array::from_fn(|k| y[j * W + k])))
-}
-
-/// The sines and cosines of seven lane vectors in one call of the kernel.
-#[inline(always)]
-fn sin_cos7(x: [V; 7]) -> ([V; 7], [V; 7]) {
-    let flat: [f64; 7 * W] = std::array::from_fn(|i| x[i / W].0[i % W]);
-    let (s, c) = crate::lanes::sin_cos(flat);
-    let back = |y: [f64; 7 * W]| std::array::from_fn(|j| V(std::array::from_fn(|k| y[j * W + k])));
-    (back(s), back(c))
-}
-
-/// Four wheel slots' lane vectors as one array of 32 lanes, slot by slot.
-#[inline(always)]
-fn slots(v: [V; 4]) -> [f64; 4 * W] {
-    std::array::from_fn(|i| v[i / W].0[i % W])
-}
-
-/// Slot `j` of a 32-lane array.
-#[inline(always)]
-fn slot(y: &[f64; 4 * W], j: usize) -> V {
-    V(std::array::from_fn(|k| y[j * W + k]))
-}
-
 impl MbParams {
     /// The tire forces (F_x, F_y) of the four slots (LF, RF, LR, RR) of every lane.
     #[inline(always)]
     fn tires(&self, fz: [V; 4], kappa: [V; 4], alpha: [V; 4], gamma: [V; 4]) -> ([V; 4], [V; 4]) {
-        let (fz, kappa, alpha, gamma) = (slots(fz), slots(kappa), slots(alpha), slots(gamma));
-        let (fx, fy) = forces_lanes(&self.tire_lanes, fz, kappa, alpha, gamma);
-        (std::array::from_fn(|j| slot(&fx, j)), std::array::from_fn(|j| slot(&fy, j)))
+        let (fx, fy) = forces_lanes(&self.tire_lanes, flat(fz), flat(kappa), flat(alpha), flat(gamma));
+        (std::array::from_fn(|j| part(&fx, j)), std::array::from_fn(|j| part(&fy, j)))
     }
 
     /// The dynamic equations (the scalar model's right-hand side with the dynamic weight 1).
@@ -157,17 +127,20 @@ impl MbParams {
         };
         let nf = x[10] + p.a * x[5] - x[14] * (p.r_w - x[16]);
         let nr = x[10] - p.b * x[5] - x[19] * (p.r_w - x[21]);
-        let [atan_lf, atan_rf, atan_lr, atan_rr, beta] = atan5([
+        let slips: [f64; 5 * W] = flat([
             ratio(nf, x[3] + 0.5 * p.t_f * x[5]),
             ratio(nf, x[3] - 0.5 * p.t_f * x[5]),
             ratio(nr, x[3] + 0.5 * p.t_r * x[5]),
             ratio(nr, x[3] - 0.5 * p.t_r * x[5]),
             x[10] / x[3],
         ]);
+        let slips = crate::lanes::atan(slips);
+        let [atan_lf, atan_rf, atan_lr, atan_rr, beta] = std::array::from_fn(|j| part(&slips, j));
         let vel = (x[3] * x[3] + x[10] * x[10]).sqrt();
-        let (sines, cosines) = sin_cos7([x[13], x[18], x[2], x[6], x[6] - x[13], x[6] - x[18], beta + x[4]]);
-        let [s_uf, s_ur, sd, sr, s_dpf, s_dpr, s_course] = sines;
-        let [c_uf, c_ur, cd, cr, c_dpf, c_dpr, c_course] = cosines;
+        let angles: [f64; 7 * W] = flat([x[13], x[18], x[2], x[6], x[6] - x[13], x[6] - x[18], beta + x[4]]);
+        let (sines, cosines) = crate::lanes::sin_cos(angles);
+        let [s_uf, s_ur, sd, sr, s_dpf, s_dpr, s_course] = std::array::from_fn(|j| part(&sines, j));
+        let [c_uf, c_ur, cd, cr, c_dpf, c_dpr, c_course] = std::array::from_fn(|j| part(&cosines, j));
 
         // Vertical tire forces.
         let f_z_lf = (x[16] + p.r_w * (c_uf - 1.0) - 0.5 * p.t_f * s_uf) * p.k_zt;

@@ -85,6 +85,7 @@ pub use mb::{MbLanes, MbParams};
 pub use record::{Channels, GroupInputs, GroupJob, GroupRun, GroupTally, LaneRecord, LaneSignals};
 pub use st::StLanes;
 pub use vector::{Mask, V, finite, select};
+use vector::{flat, part};
 
 use crate::batch::StateDomain;
 use crate::integrate::FixedStep;

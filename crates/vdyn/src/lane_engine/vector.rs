@@ -261,3 +261,17 @@ pub fn finite<const N: usize>(x: &[V; N]) -> Mask {
     }
     out
 }
+
+/// `K` lane vectors as one array of `N` = K·W values, vector by vector: the layout in which one
+/// call of a [`crate::lanes`] kernel evaluates several vectors (the tires of several wheels, the
+/// sines of several angles).
+#[inline(always)]
+pub(super) fn flat<const K: usize, const N: usize>(v: [V; K]) -> [f64; N] {
+    std::array::from_fn(|i| v[i / W].0[i % W])
+}
+
+/// Vector `j` of an array laid out by [`flat`].
+#[inline(always)]
+pub(super) fn part<const N: usize>(y: &[f64; N], j: usize) -> V {
+    V(std::array::from_fn(|k| y[j * W + k]))
+}

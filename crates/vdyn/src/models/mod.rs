@@ -633,6 +633,16 @@ pub enum WithTires<A, B> {
     Custom(B),
 }
 
+impl<A, B> WithTires<A, B> {
+    /// The model with CommonRoad's tires, or `None` for one with the vehicle's `[tires]`.
+    pub fn commonroad(self) -> Option<A> {
+        match self {
+            WithTires::CommonRoad(model) => Some(model),
+            WithTires::Custom(_) => None,
+        }
+    }
+}
+
 /// Every model, by name; see [`with_model!`](crate::with_model) for building one without dynamic
 /// dispatch.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

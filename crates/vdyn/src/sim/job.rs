@@ -142,24 +142,14 @@ pub fn run_kind_lanes<V: std::borrow::Borrow<Vehicle>>(
         ModelKind::Std => lanes_of::<StdLanes, V, 9, 2>(
             kind,
             members,
-            |v| {
-                Ok(match SingleTrackDrift::build(v)? {
-                    WithTires::CommonRoad(model) => Some(model),
-                    WithTires::Custom(_) => None,
-                })
-            },
+            |v| SingleTrackDrift::build(v).map(WithTires::commonroad),
             gravity,
             level,
         ),
         ModelKind::Mb => lanes_of::<MbLanes, V, 29, 2>(
             kind,
             members,
-            |v| {
-                Ok(match MultiBody::build(v)? {
-                    WithTires::CommonRoad(model) => Some(model),
-                    WithTires::Custom(_) => None,
-                })
-            },
+            |v| MultiBody::build(v).map(WithTires::commonroad),
             gravity,
             level,
         ),
