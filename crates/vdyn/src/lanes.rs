@@ -15,7 +15,8 @@
 //! Taylor polynomials to r¹⁷ and r¹⁶ on |r| ≤ π/4), bit for bit: within 2 ulp of the platform's
 //! `sin` and `cos` up to |x| = [`SIN_COS_FAST_MAX`]. An array with an argument beyond that range
 //! takes one test for the whole array and a call of the platform's `sin_cos` for that lane only;
-//! NaN and ±∞ give NaN.
+//! NaN and ±∞ give NaN. An array whose every |x| ≤ 0.78 (quadrant 0, where the reduction leaves x
+//! as it is) skips the reduction and the quadrant's swaps: the same bits, fewer instructions.
 //!
 //! # atan and atan2
 //!
@@ -42,6 +43,11 @@
 //! (Muller, *Elementary Functions*, 3rd ed., 2016, Ch. 6 and 11; Gal's accurate tables), with the
 //! step sizes and the series length chosen here for the bound above.
 //!
+//! [`atan`] of an array whose every |x| < 3/32 (so c = 0 in every lane: s = |x| and base angle 0,
+//! each step exact) evaluates step 3 alone, the same bits without the two divisions and the table
+//! look-ups: the slip angles and slips of ordinary driving and the PAC2002 combined-slip weights
+//! at their small shifts take this path.
+//!
 //! The special values follow C99 Annex F as the platform's `atan2` does: atan2(±0, +0) = ±0,
 //! atan2(±0, −0) = ±π, atan2(y, ±0) = ±π/2 for y ≠ 0, atan2(±∞, ±∞) = ±π/4 or ±3π/4,
 //! atan2(y, +∞) = ±0 and atan2(y, −∞) = ±π for finite y, atan(±∞) = ±π/2; NaN in either argument
@@ -60,7 +66,7 @@
 //! optimised one, `cargo test --release`, the clones are the vectorised code).
 
 pub use crate::math::SIN_COS_FAST_MAX;
-use crate::math::sin_cos_reduced;
+use crate::math::{sin_cos_kernel, sin_cos_reduced};
 
 /// The batch width of the slice functions: eight `f64`, one AVX-512 register, two AVX2 ones.
 pub const W: usize = 8;
@@ -79,6 +85,15 @@ fn select(m: bool, a: f64, b: f64) -> f64 {
 #[inline(always)]
 pub fn sin_cos<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
     let (mut sin, mut cos) = ([0.0; N], [0.0; N]);
+    // One test for the array: with every argument in the first quadrant's reduction (k = 0) the
+    // reduced argument is x itself and no quadrant swaps, so the polynomials alone give the full
+    // reduction's bits (the combined-slip weights at their small shifts, small angles).
+    if x.iter().fold(true, |all, &x| all & (x.abs() <= SIN_COS_NO_REDUCTION)) {
+        for ((s, c), &x) in sin.iter_mut().zip(cos.iter_mut()).zip(x.iter()) {
+            (*s, *c) = sin_cos_kernel(x);
+        }
+        return (sin, cos);
+    }
     for ((s, c), &x) in sin.iter_mut().zip(cos.iter_mut()).zip(x.iter()) {
         (*s, *c) = sin_cos_reduced(x);
     }
@@ -119,6 +134,16 @@ pub fn cos<const N: usize>(x: [f64; N]) -> [f64; N] {
 #[inline(always)]
 pub fn atan<const N: usize>(x: [f64; N]) -> [f64; N] {
     let mut out = [0.0; N];
+    // One test for the array: with every |x| below 3/32 the table's step is c = 0, so the
+    // reduction is the identity (s = |x|, base angle 0) and the series alone gives the full
+    // kernel's bits without its two divisions and table look-ups (slip angles and slips of
+    // ordinary driving, the combined-slip weights at their small shifts).
+    if x.iter().fold(true, |all, &x| all & (x.abs() < ATAN_SERIES_MAX)) {
+        for (o, &x) in out.iter_mut().zip(x.iter()) {
+            *o = atan_series(x);
+        }
+        return out;
+    }
     for (o, &x) in out.iter_mut().zip(x.iter()) {
         *o = atan2_one(x, 1.0);
     }
@@ -281,6 +306,27 @@ const A4: f64 = 1.0 / 9.0;
 const A5: f64 = -1.0 / 11.0;
 const A6: f64 = 1.0 / 13.0;
 const A7: f64 = -1.0 / 15.0;
+
+/// The largest |x| whose sine and cosine [`sin_cos`] takes without a reduction: below it the
+/// quadrant k = round(x · 2/π) is 0 (|x · 2/π| ≤ 0.78 · 0.64 < 1/2, whatever the rounding of the
+/// product), so the reduced argument is x exactly.
+const SIN_COS_NO_REDUCTION: f64 = 0.78;
+
+/// The bound below which [`atan`] takes the series alone: 16 |x| < 1.5 rounds to k = 0 or 1, the
+/// table entries whose step is c = 0 (an exact comparison: 16 x is exact).
+const ATAN_SERIES_MAX: f64 = 0.09375;
+
+/// [`atan2_one`]`(x, 1)` for |x| < [`ATAN_SERIES_MAX`]: t = |x|/1 = |x|, c = 0, s = (t − 0)/(1 + t·0)
+/// = t, base angle 0 + (0 + atan s) = atan s, each step exact, so the same bits with the same
+/// polynomial evaluated in the same order.
+#[inline(always)]
+fn atan_series(x: f64) -> f64 {
+    let s = x.abs();
+    let z = s * s;
+    let (z2, z4) = (z * z, (z * z) * (z * z));
+    let p = (A1 + z * A2) + z2 * (A3 + z * A4) + z4 * ((A5 + z * A6) + z2 * A7);
+    (s + s * z * p).copysign(x)
+}
 
 /// The branch-free atan2 of one lane.
 #[inline(always)]
@@ -702,6 +748,54 @@ mod tests {
             xs.push((rng.unit() - 0.5) * 200.0);
         }
         xs
+    }
+
+    /// The short paths give the full kernels' bits: the arctangent's series below 3/32 (the
+    /// table's step c = 0) and the sine and cosine polynomials without a reduction below 0.78
+    /// (quadrant 0), argument by argument and through the array functions, which take them only
+    /// when every lane qualifies.
+    #[test]
+    fn lanes_short_paths_give_the_full_kernels_bits() {
+        let mut xs = vec![0.0, -0.0, 5e-324, -5e-324, f64::MIN_POSITIVE, 1e-300];
+        for e in -3230..=-2 {
+            let x = 10f64.powf(e as f64 / 10.0);
+            xs.extend([x, -x]);
+        }
+        for bound in [ATAN_SERIES_MAX, SIN_COS_NO_REDUCTION] {
+            let mut v = bound;
+            for _ in 0..64 {
+                v = v.next_down();
+                xs.extend([v, -v]);
+            }
+        }
+        let mut rng = Rng(0x2545_F491_4F6C_DD1D);
+        while xs.len() < 400_000 {
+            xs.push((rng.unit() - 0.5) * 2.0 * ATAN_SERIES_MAX);
+            xs.push((rng.unit() - 0.5) * 2.0 * SIN_COS_NO_REDUCTION);
+        }
+        let mut series = 0;
+        for &x in &xs {
+            if x.abs() < ATAN_SERIES_MAX {
+                assert_eq!(atan_series(x).to_bits(), atan2_one(x, 1.0).to_bits(), "atan {x:e}");
+                series += 1;
+            }
+            if x.abs() <= SIN_COS_NO_REDUCTION {
+                let ((s, c), (rs, rc)) = (sin_cos_kernel(x), sin_cos_reduced(x));
+                assert_eq!((s.to_bits(), c.to_bits()), (rs.to_bits(), rc.to_bits()), "sin_cos {x:e}");
+            }
+        }
+        assert!(series > 200_000, "{series} arguments below the series bound");
+        let small = [0.01, -0.09, 0.0, -0.0, 1e-9, 0.05, -0.003, 0.093_749_999];
+        let mut mixed = small;
+        mixed[7] = 0.8;
+        for x in [small, mixed] {
+            let (a, (s, c)) = (atan(x), sin_cos(x));
+            for i in 0..W {
+                let (rs, rc) = sin_cos_reduced(x[i]);
+                assert_eq!(a[i].to_bits(), atan2_one(x[i], 1.0).to_bits(), "atan {:e}", x[i]);
+                assert_eq!((s[i].to_bits(), c[i].to_bits()), (rs.to_bits(), rc.to_bits()), "{:e}", x[i]);
+            }
+        }
     }
 
     #[test]

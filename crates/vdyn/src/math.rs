@@ -54,7 +54,7 @@ const C8: f64 = 1.0 / 20_922_789_888_000.0;
 
 /// (sin r, cos r) for |r| ≤ π/4 (a little beyond is harmless).
 #[inline(always)]
-fn sin_cos_kernel(r: f64) -> (f64, f64) {
+pub(crate) fn sin_cos_kernel(r: f64) -> (f64, f64) {
     let z = r * r;
     // Estrin's scheme: three levels of independent products instead of a chain of seven.
     let (z2, z4) = (z * z, z * z * (z * z));

@@ -351,7 +351,10 @@ impl Pac2002Coefficients {
     /// and −0 as equal and NaN as unequal): the tire gives the same bits with either.
     #[inline(always)]
     pub fn same_bits(&self, other: &Pac2002Coefficients) -> bool {
-        self.bits() == other.bits()
+        // Every word's difference folded together: vector XORs and ORs where the model calls it
+        // (`mb` asks it of its four tires at every derivative), not a call of `memcmp`.
+        let (a, b) = (self.bits(), other.bits());
+        a.iter().zip(&b).fold(0, |any, (x, y)| any | (x ^ y)) == 0
     }
 }
 

@@ -436,23 +436,27 @@ pub fn forces_lanes<const N: usize, C: LaneCoefficients<N>>(
             }
         }};
     }
+    //
+    // The weights' normalising terms at the shifts (B S_Hxα, B S_Hyκ: 0.067 and 6·10⁻⁵ for
+    // CommonRoad's tire) go together, so that their calls find every argument small and take the
+    // kernels' short paths (`lanes::atan`, `lanes::sin_cos`).
     let (a_x, a_y) = pair!(lanes::atan; bk_x, ba_y);
-    let (a0_xa, a_xa) = pair!(lanes::atan; b0_xa, ba_xa);
-    let (a0_yk, a_yk) = pair!(lanes::atan; b0_yk, bk_yk);
+    let (a0_xa, a0_yk) = pair!(lanes::atan; b0_xa, b0_yk);
+    let (a_xa, a_yk) = pair!(lanes::atan; ba_xa, bk_yk);
     let a_vy6 = lanes::atan(vy6_s);
     let (e_x, e_y, e_xa, e_yk) = (c!(p_ex1), c!(p_ey1), c!(r_ex1), c!(r_ey1));
     let (c_xa, c_yk) = (c!(r_cx1), c!(r_cy1));
     let (o_x, o_y) = pair!(lanes::atan; inner(bk_x, a_x, e_x), inner(ba_y, a_y, e_y));
-    let (o0_xa, o_xa) = pair!(lanes::atan; inner(b0_xa, a0_xa, e_xa), inner(ba_xa, a_xa, e_xa));
-    let (o0_yk, o_yk) = pair!(lanes::atan; inner(b0_yk, a0_yk, e_yk), inner(bk_yk, a_yk, e_yk));
+    let (o0_xa, o0_yk) = pair!(lanes::atan; inner(b0_xa, a0_xa, e_xa), inner(b0_yk, a0_yk, e_yk));
+    let (o_xa, o_yk) = pair!(lanes::atan; inner(ba_xa, a_xa, e_xa), inner(bk_yk, a_yk, e_yk));
 
     // The sines and cosines, two arrays at a time.
     let (sin_x, sin_y) =
         pair!(lanes::sin; each3(c_x, o_x, s_vx, |c, o, v| c * o + v), each2(c_y, o_y, |c, o| c * o));
-    let (cos0_xa, cos_xa) =
-        pair!(lanes::cos; each2(c_xa, o0_xa, |c, o| c * o), each2(c_xa, o_xa, |c, o| c * o));
-    let (cos0_yk, cos_yk) =
-        pair!(lanes::cos; each2(c_yk, o0_yk, |c, o| c * o), each2(c_yk, o_yk, |c, o| c * o));
+    let (cos0_xa, cos0_yk) =
+        pair!(lanes::cos; each2(c_xa, o0_xa, |c, o| c * o), each2(c_yk, o0_yk, |c, o| c * o));
+    let (cos_xa, cos_yk) =
+        pair!(lanes::cos; each2(c_xa, o_xa, |c, o| c * o), each2(c_yk, o_yk, |c, o| c * o));
     let sin_vy = lanes::sin(each2(c!(r_vy5), a_vy6, |v, a| v * a));
 
     // The forces; a zero load has none.
