@@ -134,18 +134,23 @@ pub fn cos<const N: usize>(x: [f64; N]) -> [f64; N] {
 #[inline(always)]
 pub fn atan<const N: usize>(x: [f64; N]) -> [f64; N] {
     let mut out = [0.0; N];
-    // One test for the array: with every |x| below 3/32 the table's step is c = 0, so the
-    // reduction is the identity (s = |x|, base angle 0) and the series alone gives the full
-    // kernel's bits without its two divisions and table look-ups (slip angles and slips of
-    // ordinary driving, the combined-slip weights at their small shifts).
+    // Tests for the whole array, false for NaN (which takes the full kernel). With every
+    // |x| < 3/32 the table's step is c = 0 in every lane, the reduction the identity and the
+    // series alone gives the full kernel's bits, without its two divisions and table look-ups
+    // (slip angles and slips of ordinary driving, the combined-slip weights at their small
+    // shifts); with every |x| ≤ 1 no lane swaps its arguments, and the first division is by 1.
     if x.iter().fold(true, |all, &x| all & (x.abs() < ATAN_SERIES_MAX)) {
         for (o, &x) in out.iter_mut().zip(x.iter()) {
             *o = atan_series(x);
         }
-        return out;
-    }
-    for (o, &x) in out.iter_mut().zip(x.iter()) {
-        *o = atan2_one(x, 1.0);
+    } else if x.iter().fold(true, |all, &x| all & (x.abs() <= 1.0)) {
+        for (o, &x) in out.iter_mut().zip(x.iter()) {
+            *o = atan_unit(x);
+        }
+    } else {
+        for (o, &x) in out.iter_mut().zip(x.iter()) {
+            *o = atan2_one(x, 1.0);
+        }
     }
     out
 }
@@ -317,15 +322,26 @@ const SIN_COS_NO_REDUCTION: f64 = 0.78;
 const ATAN_SERIES_MAX: f64 = 0.09375;
 
 /// [`atan2_one`]`(x, 1)` for |x| < [`ATAN_SERIES_MAX`]: t = |x|/1 = |x|, c = 0, s = (t − 0)/(1 + t·0)
-/// = t, base angle 0 + (0 + atan s) = atan s, each step exact, so the same bits with the same
-/// polynomial evaluated in the same order.
+/// = t, base angle 0 + (0 + atan s) = atan s, each step exact, so the same bits.
 #[inline(always)]
 fn atan_series(x: f64) -> f64 {
-    let s = x.abs();
+    atan_poly(x.abs()).copysign(x)
+}
+
+/// [`atan2_one`]`(x, 1)` for |x| ≤ 1: no swap, so t = |x|/1 = |x| exactly and the rest is the
+/// same; one division instead of two.
+#[inline(always)]
+fn atan_unit(x: f64) -> f64 {
+    atan_reduced(x.abs(), 0, 0, x)
+}
+
+/// atan s for |s| < 3/32 by its Taylor series to s¹⁵ (step 3 of the module docs).
+#[inline(always)]
+fn atan_poly(s: f64) -> f64 {
     let z = s * s;
     let (z2, z4) = (z * z, (z * z) * (z * z));
     let p = (A1 + z * A2) + z2 * (A3 + z * A4) + z4 * ((A5 + z * A6) + z2 * A7);
-    (s + s * z * p).copysign(x)
+    s + s * z * p
 }
 
 /// The branch-free atan2 of one lane.
@@ -338,16 +354,18 @@ fn atan2_one(y: f64, x: f64) -> f64 {
     // 0/0 and ∞/∞ (NaN in either argument keeps t NaN).
     let t = select((den == 0.0) & (num == 0.0), 0.0, t);
     let t = select((num == f64::INFINITY) & (den == f64::INFINITY), 1.0, t);
+    atan_reduced(t, u64::from(swap), x.to_bits() >> 63, y)
+}
+
+/// Steps 2–4 of the module docs: the angle for t = min/max ∈ [0, 1], whether the arguments were
+/// swapped (`swap_bit`) and x negative (`negx`), with the sign of `y`.
+#[inline(always)]
+fn atan_reduced(t: f64, swap_bit: u64, negx: u64, y: f64) -> f64 {
     let shifted = t * 16.0 + ROUND_MAGIC;
     let k = shifted.to_bits() & 31;
     let c = select(k < 2, 0.0, (shifted - ROUND_MAGIC) * (1.0 / 16.0));
     let s = (t - c) / (1.0 + t * c);
-    let z = s * s;
-    let (z2, z4) = (z * z, (z * z) * (z * z));
-    let p = (A1 + z * A2) + z2 * (A3 + z * A4) + z4 * ((A5 + z * A6) + z2 * A7);
-    let atan_s = s + s * z * p;
-    let negx = x.to_bits() >> 63;
-    let swap_bit = u64::from(swap);
+    let atan_s = atan_poly(s);
     // The base angles π/2 − atan c and π − atan c subtract atan s.
     let atan_s = f64::from_bits(atan_s.to_bits() ^ ((swap_bit ^ negx) << 63));
     let i = ((k | swap_bit << 5 | negx << 6) & 127) as usize;
@@ -751,9 +769,9 @@ mod tests {
     }
 
     /// The short paths give the full kernels' bits: the arctangent's series below 3/32 (the
-    /// table's step c = 0) and the sine and cosine polynomials without a reduction below 0.78
-    /// (quadrant 0), argument by argument and through the array functions, which take them only
-    /// when every lane qualifies.
+    /// table's step c = 0) and its single division up to 1 (no swap), the sine and cosine
+    /// polynomials without a reduction up to 0.78 (quadrant 0); argument by argument, and
+    /// through the array functions, which take a path only when every lane qualifies.
     #[test]
     fn lanes_short_paths_give_the_full_kernels_bits() {
         let mut xs = vec![0.0, -0.0, 5e-324, -5e-324, f64::MIN_POSITIVE, 1e-300];
@@ -769,7 +787,9 @@ mod tests {
             }
         }
         let mut rng = Rng(0x2545_F491_4F6C_DD1D);
+        xs.extend([1.0, -1.0, 1.0f64.next_down(), 0.5, -0.96875]);
         while xs.len() < 400_000 {
+            xs.push(rng.unit() * 2.0 - 1.0);
             xs.push((rng.unit() - 0.5) * 2.0 * ATAN_SERIES_MAX);
             xs.push((rng.unit() - 0.5) * 2.0 * SIN_COS_NO_REDUCTION);
         }
@@ -779,16 +799,20 @@ mod tests {
                 assert_eq!(atan_series(x).to_bits(), atan2_one(x, 1.0).to_bits(), "atan {x:e}");
                 series += 1;
             }
+            if x.abs() <= 1.0 {
+                assert_eq!(atan_unit(x).to_bits(), atan2_one(x, 1.0).to_bits(), "atan {x:e}");
+            }
             if x.abs() <= SIN_COS_NO_REDUCTION {
                 let ((s, c), (rs, rc)) = (sin_cos_kernel(x), sin_cos_reduced(x));
                 assert_eq!((s.to_bits(), c.to_bits()), (rs.to_bits(), rc.to_bits()), "sin_cos {x:e}");
             }
         }
-        assert!(series > 200_000, "{series} arguments below the series bound");
+        assert!(series > 150_000, "{series} arguments below the series bound");
         let small = [0.01, -0.09, 0.0, -0.0, 1e-9, 0.05, -0.003, 0.093_749_999];
-        let mut mixed = small;
-        mixed[7] = 0.8;
-        for x in [small, mixed] {
+        let (mut unit, mut mixed) = (small, small);
+        unit[3] = -1.0;
+        mixed[7] = 1.5;
+        for x in [small, unit, mixed] {
             let (a, (s, c)) = (atan(x), sin_cos(x));
             for i in 0..W {
                 let (rs, rc) = sin_cos_reduced(x[i]);
