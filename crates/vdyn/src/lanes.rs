@@ -46,7 +46,8 @@
 //! [`atan`] of an array whose every |x| < 3/32 (so c = 0 in every lane: s = |x| and base angle 0,
 //! each step exact) evaluates step 3 alone, the same bits without the two divisions and the table
 //! look-ups: the slip angles and slips of ordinary driving and the PAC2002 combined-slip weights
-//! at their small shifts take this path.
+//! at their small shifts take this path. An array whose every |x| ≤ 1 swaps no lane's arguments,
+//! so t = |x| exactly and step 1's division is left out: one division instead of two.
 //!
 //! The special values follow C99 Annex F as the platform's `atan2` does: atan2(±0, +0) = ±0,
 //! atan2(±0, −0) = ±π, atan2(y, ±0) = ±π/2 for y ≠ 0, atan2(±∞, ±∞) = ±π/4 or ±3π/4,
