@@ -4,6 +4,7 @@ at constant speed goes v·t); and an interrupt raised while the sweep runs."""
 import _thread
 import math
 import pathlib
+import signal
 import subprocess
 import threading
 import time
@@ -138,30 +139,19 @@ def test_an_interrupt_stops_the_sweep_and_raises_keyboard_interrupt():
     # (Ctrl-C's, from a timer thread) comes after 0.3 s.
     scenario = dict(KS, model="st", duration="10 s", integrator={"method": "rk4", "step": "1 ms"})
     plan = {"scenario": scenario, "runs": 100_000, "sample": "uniform", "vary": [{"name": "init.v", "lo": "5 m/s", "hi": "30 m/s"}]}
-    # Once, in a full run of this suite, the first interrupt went unseen and the sweep ran on
-    # (the cause was not found; alone, and in full runs since, it is seen). A user would press
-    # Ctrl-C again, and so does this test, each second while the sweep runs, so that the race
-    # costs a second instead of a hung suite.
-    done = threading.Event()
-
-    def interrupt_until_done():
-        if not done.wait(0.3):
-            _thread.interrupt_main()
-        while not done.wait(1.0):
-            _thread.interrupt_main()
-
-    timer = threading.Thread(target=interrupt_until_done, daemon=True)
+    # A process started with SIGINT ignored (a background job of a shell without job control)
+    # has no Python handler for it, and `interrupt_main` then does nothing: the test installs
+    # Python's own handler for its duration, so that it does not depend on how it was started.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    timer = threading.Timer(0.3, _thread.interrupt_main)
     start = time.perf_counter()
     timer.start()
     try:
         with pytest.raises(KeyboardInterrupt):
-            try:
-                vdyn.sweep(plan, threads=2)
-            finally:
-                done.set()
+            vdyn.sweep(plan, threads=2)
     finally:
-        done.set()
-        timer.join()
+        timer.cancel()
+        signal.signal(signal.SIGINT, previous)
     # Only the runs under way when it came are finished (each well under a second).
     assert time.perf_counter() - start < 5.0
     # The package is usable afterwards.
