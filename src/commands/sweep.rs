@@ -363,7 +363,7 @@ pub fn run(a: &SweepArgs, edge: &Edge) -> Result<()> {
                     }
                     Err(e) => (format!("error: {e}"), None),
                 };
-                let warnings = member_warnings(m);
+                let warnings = m.warnings();
                 serde_json::json!({
                     "run": m.index,
                     "values": m.values,
@@ -404,7 +404,7 @@ pub fn run(a: &SweepArgs, edge: &Edge) -> Result<()> {
     // Physically doubtful results (a wheel lift, a jack-knife, an impossible lateral
     // acceleration, an unstable step) are not in the summary's columns: say which runs have them.
     let warned: Vec<(usize, Vec<String>)> =
-        result.members.iter().map(|m| (m.index, member_warnings(m))).filter(|(_, w)| !w.is_empty()).collect();
+        result.members.iter().map(|m| (m.index, m.warnings())).filter(|(_, w)| !w.is_empty()).collect();
     if !warned.is_empty() {
         eprintln!(
             "vdyn sweep: {} of {written} finished with warnings (`vdyn simulate` one to see its rows):",
@@ -423,14 +423,6 @@ pub fn run(a: &SweepArgs, edge: &Edge) -> Result<()> {
         return Err(SomeRunsFailed { failed, written, output }.into());
     }
     Ok(())
-}
-
-/// The warnings of a member that finished, in words (none for a failed one).
-fn member_warnings(m: &vdyn::sweep::MemberResult) -> Vec<String> {
-    match &m.outcome {
-        Ok(run) => run.summary.warnings.iter().map(ToString::to_string).collect(),
-        Err(_) => Vec::new(),
-    }
 }
 
 fn progress_bar(len: u64) -> indicatif::ProgressBar {

@@ -311,10 +311,8 @@ pub fn sweep<'py>(
     // The runs that finished with warnings (a wheel lift, a jack-knife, ...): index → texts.
     let warned = PyDict::new(py);
     for m in &result.members {
-        if let Ok(run) = &m.outcome
-            && !run.summary.warnings.is_empty()
-        {
-            let texts: Vec<String> = run.summary.warnings.iter().map(ToString::to_string).collect();
+        let texts = m.warnings();
+        if !texts.is_empty() {
             warned.set_item(m.index, texts)?;
         }
     }

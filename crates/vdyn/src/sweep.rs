@@ -849,6 +849,18 @@ pub struct MemberResult {
     pub outcome: Result<MemberRun, String>,
 }
 
+impl MemberResult {
+    /// The warnings of a run that finished (a wheel lift, a jack-knife, a lateral acceleration no
+    /// tyre gives), in words; none for a run that failed. The summary's columns do not carry
+    /// them, so the front ends list them beside it.
+    pub fn warnings(&self) -> Vec<String> {
+        match &self.outcome {
+            Ok(run) => run.summary.warnings.iter().map(ToString::to_string).collect(),
+            Err(_) => Vec::new(),
+        }
+    }
+}
+
 /// A member run that finished.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MemberRun {
